@@ -136,13 +136,19 @@ class CShockProfile {
     std::vector<double> table_;
 };
 
+/// How the standing shock starts: on the semi-analytic profile, or as the discontinuous jump between the
+/// upstream and downstream fixed points at x = 0 (both carry the same fluxes, so the jump is steady in the mean
+/// and relaxes into the C-shock by ambipolar diffusion).
+enum class CShockStart { profile, jump };
+
 /// Standing-shock set-up in the shock frame: equal-mass particles (spacing dx0 = 1/nx upstream) placed by the
-/// mass coordinate of the exact profile on [-upstream, downstream], fluid state from the profile, and beyond
-/// each end a block of fixed particles in the upstream (resp. downstream) state moving with its velocity: an
-/// inflow piston at v0 and an outflow piston at vx2.  The upstream region shrinks at v0, so it must be longer
-/// than v0 t_end plus the precursor.  Isothermal EOS (phys.eos.cs is set to s.cs).
+/// mass coordinate of the exact profile (or of the jump) on [-upstream, downstream], fluid state from the same,
+/// and beyond each end a block of fixed particles in the upstream (resp. downstream) state moving with its
+/// velocity: an inflow piston at v0 and an outflow piston at vx2.  The upstream region shrinks at v0, so it must
+/// be longer than v0 t_end plus the precursor.  Isothermal EOS (phys.eos.cs is set to s.cs).
 template <class Phys>
-System<Phys> c_shock(Phys phys, const CShockProfile& prof, int nx, double upstream, double downstream) {
+System<Phys> c_shock(Phys phys, const CShockProfile& prof, int nx, double upstream, double downstream,
+                     CShockStart start = CShockStart::profile) {
     static_assert(Phys::dim == 1 && Phys::vdim == 3 && Phys::magnetic,
                   "setup::c_shock: 1D MHD with three components");
     using Real = typename Phys::real_type;
@@ -155,6 +161,8 @@ System<Phys> c_shock(Phys phys, const CShockProfile& prof, int nx, double upstre
     phys.eos.cs = s.cs;
     const double dx0 = 1.0 / nx, m = s.rho0 * dx0;
     const double rho2 = s.rho(prof.By_downstream());
+    const bool jump = start == CShockStart::jump;
+    auto By_at = [&](double x) { return jump ? (x < 0 ? s.By0() : prof.By_downstream()) : prof.By(x); };
     typename System<Phys>::particles_type ps;
     std::vector<double> xs;
     std::vector<std::uint8_t> fixed;
@@ -170,7 +178,7 @@ System<Phys> c_shock(Phys phys, const CShockProfile& prof, int nx, double upstre
         const double step = std::min(1e-3, 0.01 * dx0 * s.rho0 / rho2);
         double x = -upstream, M = 0.5 * m, acc = 0;
         while (x < downstream) {
-            const double r = 0.5 * (prof.rho(x) + prof.rho(x + step));
+            const double r = 0.5 * (s.rho(By_at(x)) + s.rho(By_at(x + step)));
             if (acc + r * step >= M) {  // the particle lies inside this sub-step
                 const double xi = x + (M - acc) / r;
                 if (xi >= downstream)
@@ -194,7 +202,7 @@ System<Phys> c_shock(Phys phys, const CShockProfile& prof, int nx, double upstre
     for (index_t a = 0; a < n; ++a) {
         const double x = xs[static_cast<std::size_t>(a)];
         const double By =
-            fixed[static_cast<std::size_t>(a)] ? (x < 0 ? s.By0() : prof.By_downstream()) : prof.By(x);
+            fixed[static_cast<std::size_t>(a)] ? (x < 0 ? s.By0() : prof.By_downstream()) : By_at(x);
         const double rho = s.rho(By);
         ps.x(a, 0) = Real(x);
         ps.m[a] = Real(m);
