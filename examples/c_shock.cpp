@@ -47,14 +47,12 @@ void run(Physics phys, const cli::Parser& args) {
     double dr = 0, dv = 0, db = 0, mr = 0;
     int count = 0;
     const double lo = prof.x_start() - 1, hi = prof.x_end() + 1;
-    for (spmhd::index_t a = 0; a < ps.size(); ++a) {
-        if (ps.is_fixed(a))
-            continue;
+    for (spmhd::index_t a = 0; a < ps.size(); ++a) {  // write_particles indexes the columns by particle
         const double x = ps.x(a, 0);
         rho_x.push_back(prof.rho(x));
         vx_x.push_back(prof.vx(x));
         By_x.push_back(prof.By(x));
-        if (x < lo || x > hi)
+        if (ps.is_fixed(a) || x < lo || x > hi)
             continue;
         const double er = std::abs(ps.rho[a] - rho_x.back()) / rho_x.back();
         dr += er;

@@ -13,6 +13,17 @@
       the div B measure (mean and max of h|div B|/|B|) and emag/emag(0) against t, one curve per run directory,
       e.g. one div_advection or orszag_tang run per --divb scheme (Tricco & Price 2012, figs. of "when cleaning
       attacks"); writes divb_schemes.png.
+  scripts/plot.py whistler DIR [--etah ETA --va VA]
+      the Hall-MHD dispersion relation v(k) = sqrt((eta_H k/2)^2 + v_A^2) +- eta_H k/2 as two curves (whistler,
+      ion-cyclotron) with the measured phase speeds of DIR/dispersion.csv on them, and their relative errors;
+      eta_H and v_A are recovered from the file's analytic column (v_w - v_ic = eta_H k, v_w v_ic = v_A^2)
+      unless given; writes dispersion.png.
+  scripts/plot.py c-shock DIR
+      rho, vx and By of the particles against x with the ODE profile (final.csv's rho_exact, vx_exact,
+      By_exact), and the relative deviation of each; writes c_shock.png.
+  scripts/plot.py damping DIR1 DIR2 ... [--out DIR]
+      the amplitude of the damped Alfven wave (damped_alfven's damping.csv) against t on a log axis, measured
+      (points) and exp(-eta k^2 t/2) (line), one pair per run directory; writes damping.png.
 
 Needs Python 3 with numpy and matplotlib (Debian: python3-numpy python3-matplotlib).
 """
@@ -215,6 +226,103 @@ def divb_schemes(args):
     savefig(fig, os.path.join(args.out, "divb_schemes.png"))
 
 
+def whistler(args):
+    path = os.path.join(args.dir, "dispersion.csv")
+    with open(path) as f:  # the branch column is text: read it by hand
+        rows = [ln.strip().split(",") for ln in f if ln.strip()]
+    names = rows[0]
+    need(dict.fromkeys(names), ["k", "branch", "v_measured", "v_analytic"], path)
+    col = {n: i for i, n in enumerate(names)}
+    data = {}
+    for r in rows[1:]:
+        data.setdefault(r[col["branch"]], []).append(
+            (float(r[col["k"]]), float(r[col["v_measured"]]), float(r[col["v_analytic"]])))
+    if not data:
+        raise ValueError(f"{path}: no data rows")
+    eta_h, va = args.etah, args.va
+    if eta_h is None or va is None:  # from a k that has both branches: v_w - v_ic = eta_H k, v_w v_ic = v_A^2
+        w = {k: va_ for k, _, va_ in data.get("whistler", [])}
+        ic = {k: va_ for k, _, va_ in data.get("ion-cyclotron", [])}
+        both = sorted(set(w) & set(ic))
+        if not both:
+            raise ValueError(f"{path}: need both branches at one k to recover eta_H and v_A (or give --etah, --va)")
+        k0 = both[0]
+        eta_h = (w[k0] - ic[k0]) / k0 if eta_h is None else eta_h
+        va = np.sqrt(w[k0] * ic[k0]) if va is None else va
+    kmax = 1.15 * max(k for rows_ in data.values() for k, _, _ in rows_)
+    k = np.linspace(1e-3, kmax, 400)
+    root = np.sqrt((eta_h * k / 2) ** 2 + va ** 2)
+    fig, axes = plt.subplots(1, 2, figsize=(13, 5))
+    axes[0].plot(k, root + abs(eta_h) * k / 2, "-", color="C0", label="whistler (exact)")
+    axes[0].plot(k, root - abs(eta_h) * k / 2, "-", color="C1", label="ion-cyclotron (exact)")
+    axes[0].axhline(va, color="0.6", ls=":", lw=1, label=r"$v_A$")
+    for branch, colour in (("whistler", "C0"), ("ion-cyclotron", "C1")):
+        if branch not in data:
+            continue
+        kk, vm, van = (np.array(c) for c in zip(*data[branch]))
+        axes[0].plot(kk, vm, "o", mfc="none", color=colour, ms=8, label=f"{branch} (spmhd)")
+        axes[1].plot(kk, (vm - van) / van, "o-", color=colour, label=branch)
+    axes[0].set_xlabel("k")
+    axes[0].set_ylabel("phase speed")
+    axes[0].set_title(rf"Hall MHD, $\eta_H$ = {eta_h:g}, $v_A$ = {va:g}")
+    axes[0].legend(fontsize=8)
+    axes[1].axhline(0, color="k", lw=0.8)
+    for lim in (-0.03, 0.03):
+        axes[1].axhline(lim, color="r", ls="--", lw=0.8)
+    axes[1].set_xlabel("k")
+    axes[1].set_ylabel(r"$(v - v_{\rm exact}) / v_{\rm exact}$")
+    axes[1].set_title("relative error (dashed: the 3% test bound)")
+    axes[1].legend(fontsize=8)
+    for ax in axes:
+        ax.grid(alpha=0.3)
+    savefig(fig, os.path.join(args.dir, "dispersion.png"))
+
+
+def c_shock(args):
+    path = os.path.join(args.dir, "final.csv")
+    p = read_csv(path)
+    need(p, ["x", "rho", "vx", "By", "rho_exact", "vx_exact", "By_exact"], path)
+    order = np.argsort(p["x"])
+    p = {n: v[order] for n, v in p.items()}
+    fig, axes = plt.subplots(2, 3, figsize=(14, 7), sharex=True, gridspec_kw={"height_ratios": [2, 1]})
+    for j, (name, label) in enumerate([("rho", r"$\rho$"), ("vx", r"$v_x$"), ("By", r"$B_y$")]):
+        exact = p[name + "_exact"]
+        axes[0, j].plot(p["x"], exact, "-", color="k", lw=1, label="ODE profile")
+        axes[0, j].plot(p["x"], p[name], ".", ms=3, color="C0", label="spmhd")
+        axes[0, j].set_ylabel(label)
+        dev = (p[name] - exact) / exact
+        axes[1, j].plot(p["x"], dev, ".-", ms=2, lw=0.5, color="C3")
+        axes[1, j].set_ylabel(f"rel. dev. {label}")
+        axes[1, j].set_xlabel("x")
+        axes[1, j].set_title(f"max |dev| = {np.max(np.abs(dev)):.2e}", fontsize=9)
+    for ax in axes.flat:
+        ax.grid(alpha=0.3)
+    axes[0, 0].legend(fontsize=8)
+    t = final_time(args.dir)
+    fig.suptitle("standing isothermal C-shock" + (f", t = {t:g}" if t is not None else "") + f": {args.dir}")
+    savefig(fig, os.path.join(args.dir, "c_shock.png"))
+
+
+def damping(args):
+    fig, ax = plt.subplots(figsize=(8, 5))
+    for i, d in enumerate(args.dirs):
+        path = os.path.join(d, "damping.csv")
+        g = read_csv(path)
+        need(g, ["t", "amplitude", "analytic"], path)
+        a0 = g["analytic"][0]
+        label = os.path.basename(os.path.normpath(d))
+        ax.semilogy(g["t"], g["analytic"] / a0, "-", color=f"C{i}", lw=1.2, label=f"{label}: exact")
+        step = max(1, len(g["t"]) // 40)  # about 40 markers per run
+        ax.semilogy(g["t"][::step], g["amplitude"][::step] / a0, "o", mfc="none", color=f"C{i}", ms=5,
+                    label=f"{label}: spmhd")
+    ax.set_xlabel("t")
+    ax.set_ylabel("amplitude / initial amplitude")
+    ax.set_title(r"Alfven wave damped by non-ideal diffusion: exact $e^{-\eta k^2 t/2}$")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=8)
+    savefig(fig, os.path.join(args.out, "damping.png"))
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = ap.add_subparsers(dest="problem", required=True)
@@ -230,13 +338,22 @@ def main():
     dv = sub.add_parser("divb", help="div B measure and E_mag against t for several runs (one per scheme)")
     dv.add_argument("dirs", nargs="+", help="run directories; each one's name labels its curve")
     dv.add_argument("--out", default=".", help="directory for divb_schemes.png")
+    wh = sub.add_parser("whistler", help="Hall-MHD dispersion relation with the measured phase speeds")
+    wh.add_argument("dir")
+    wh.add_argument("--etah", type=float, help="eta_H of the analytic curves (default: from dispersion.csv)")
+    wh.add_argument("--va", type=float, help="Alfven speed of the analytic curves (default: from dispersion.csv)")
+    cs = sub.add_parser("c-shock", help="C-shock profile against the ODE solution")
+    cs.add_argument("dir")
+    dm = sub.add_parser("damping", help="damped Alfven wave amplitude against t for one or more runs")
+    dm.add_argument("dirs", nargs="+", help="damped_alfven run directories; each one's name labels its curves")
+    dm.add_argument("--out", default=".", help="directory for damping.png")
     args = ap.parse_args()
-    for d in (args.dirs if args.problem == "divb" else [args.dir]):
+    for d in (args.dirs if args.problem in ("divb", "damping") else [args.dir]):
         if not os.path.isdir(d):
             ap.error(f"{d} is not a directory")
     try:
         {"shock-tube": shock_tube, "orszag-tang": orszag_tang, "current-loop": current_loop,
-         "divb": divb_schemes}[args.problem](args)
+         "divb": divb_schemes, "whistler": whistler, "c-shock": c_shock, "damping": damping}[args.problem](args)
     except (OSError, ValueError) as e:
         sys.stderr.write(f"plot.py: {e}\n")
         sys.exit(1)

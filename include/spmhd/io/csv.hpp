@@ -29,6 +29,11 @@ template <class Sys>
 void write_particles(const std::string& path, const Sys& sys,
                      const std::vector<std::pair<std::string, std::vector<double>>>& extra = {}) {
     const auto& ps = sys.particles();
+    for (const auto& [name, col] : extra)  // indexed by particle (fixed ones included), so one value each
+        if (col.size() != static_cast<std::size_t>(ps.size()))
+            throw std::invalid_argument("spmhd::io::write_particles: column '" + name + "' has " +
+                                        std::to_string(col.size()) + " values for " + std::to_string(ps.size()) +
+                                        " particles");
     auto f = detail::open(path);
     for (int k = 0; k < Sys::dim; ++k) f << detail::axis(k) << ',';
     for (int k = 0; k < Sys::vdim; ++k) f << 'v' << detail::axis(k) << ',';
