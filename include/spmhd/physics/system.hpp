@@ -5,6 +5,7 @@
 #include "spmhd/core/box.hpp"
 #include "spmhd/core/errors.hpp"
 #include "spmhd/core/particles.hpp"
+#include "spmhd/core/validate.hpp"
 #include "spmhd/divb/policies.hpp"
 #include "spmhd/kernel/evaluate.hpp"
 #include "spmhd/hydro/density.hpp"
@@ -42,13 +43,13 @@ public:
     using particles_type = ParticleData<dim, vdim, real_type>;
     using box_type = Box<dim, real_type>;
 
-    /// Validates parameters and particles (throws std::invalid_argument naming the particle and value),
-    /// initialises the switches and computes the first rates.
-    System(Phys physics, box_type box, particles_type particles)
+    /// Validates parameters and particles (core/validate.hpp: throws InputError naming the particle and value),
+    /// initialises the switches and computes the first rates.  A PhysicsError while doing so (an h iteration
+    /// that fails, a kernel wider than half the periodic box) means that the initial state cannot be evolved:
+    /// it is rethrown as an InputError with the same message.
+    System(Phys physics, box_type box, particles_type particles) try
         : phys_(std::move(physics)), box_(box), ps_(std::move(particles)) {
-        phys_.validate();
-        box_.validate();
-        validate_particles();
+        wrapped_ = validate::system_input(phys_, box_, ps_);  // hook: the checks live in core/validate.hpp
         // boundary particles: h, rho and Omega from the same summation as their free neighbours, once, then frozen
         if (std::any_of(ps_.fixed.begin(), ps_.fixed.end(), [](std::uint8_t f) { return f != 0; })) {
             const auto B0 = ps_.B;
@@ -65,6 +66,8 @@ public:
         for_each_term([&](const auto& t) { if constexpr (requires { t.initialise(ps_); }) t.initialise(ps_); });
         compute_rates();
         for_each_term([&](const auto& t) { if constexpr (requires { t.initialise(ps_); }) t.initialise(ps_); });
+    } catch (const PhysicsError& e) {
+        throw InputError(std::string("spmhd::System: the initial state cannot be evolved: ") + e.what());
     }
 
     particles_type& particles() noexcept { return ps_; }
@@ -87,10 +90,11 @@ public:
         using K = typename Phys::kernel_type;
         const real_type R = real_type(K::support);
         const index_t n = ps_.size();
-        // grid cells sized to half the typical list radius (queries reach further for large h)
-        grid_.build(box_, ps_.x, real_type(0.5 * 1.25) * neighbours::typical_cell_size(ps_.h, R));
+        // grid cells of the typical kernel radius R h: the density pass works cell by cell (queries reach further
+        // for large h)
+        grid_.build(box_, ps_.x, neighbours::typical_cell_size(ps_.h, R));
         dstats_ = hydro::compute_density<K>(box_, ps_, grid_, real_type(phys_.hfact), real_type(phys_.h_tolerance),
-                                            phys_.max_h_iterations, solve_fixed);
+                                            phys_.max_h_iterations, solve_fixed, &gather_);
         if (solve_fixed)
             for (index_t a = 0; a < n; ++a)
                 if (ps_.is_fixed(a)) ps_.divv[a] = 0, ps_.shear2[a] = 0;
@@ -138,12 +142,11 @@ public:
         return e;
     }
 
-    /// Density and equation of state (compute_density), then the symmetric neighbour list at the current positions.
+    /// Density and equation of state (compute_density), then the symmetric neighbour list at the current positions:
+    /// the union of the density pass's gather list and its transpose (no second grid query).
     void compute_density_and_neighbours() {
-        using K = typename Phys::kernel_type;
-        const real_type R = real_type(K::support);
-        compute_density();  // its grid (same positions) serves the list too: the list does not depend on the cell size
-        list_ = neighbours::build(grid_, box_, ps_.x, ps_.h, R, neighbours::symmetric);
+        compute_density();
+        list_ = neighbours::symmetric_from_gather(gather_);
     }
 
     /// Density, equation of state, forces (and induction), timestep.  With nonideal::SuperTimestepping the force
@@ -274,13 +277,11 @@ private:
         for (index_t a = 0; a < ps_.size(); ++a) ps_.B.row(a) = ps_.rho[a] * ps_.Bevol.row(a);
     }
 
-    /// B = grad alpha_E x grad beta_E from SPH gradients over the symmetric list (2D: beta_E = z, so
+    /// B = grad alpha_E x grad beta_E from SPH gradients over the density pass's gather list (2D: beta_E = z, so
     /// B = (d alpha/dy, -d alpha/dx, 0)); grad A_a = -1/(Omega_a rho_a) sum_b m_b (A_a - A_b) F_ab(h_a) rhat.
     void euler_field() {
         using K = typename Phys::kernel_type;
-        const real_type R = real_type(K::support);
-        grid_.build(box_, ps_.x, real_type(0.5) * neighbours::typical_cell_size(ps_.h, R));
-        const auto gather = neighbours::build(grid_, box_, ps_.x, ps_.h, R, neighbours::gather);
+        const auto& gather = gather_;
         const index_t n = ps_.size();
 #pragma omp parallel for schedule(dynamic, 64)
         for (index_t a = 0; a < n; ++a) {
@@ -396,44 +397,32 @@ private:
         std::apply([&](auto&... t) { (f(t), ...); }, phys_.terms);
     }
 
-    void validate_particles() {
-        const index_t n = ps_.size();
-        if (n == 0) throw std::invalid_argument("spmhd::System: no particles");
-        auto bad = [](index_t a, const char* what, auto value) {
-            throw std::invalid_argument(detail::cat("spmhd::System: particle ", a, " has ", what, " = ", value));
-        };
-        index_t wrapped = 0;
-        for (index_t a = 0; a < n; ++a) {
-            if (!(ps_.m[a] > 0) || !std::isfinite(ps_.m[a])) bad(a, "mass m", ps_.m[a]);
-            if (!(ps_.h[a] > 0) || !std::isfinite(ps_.h[a])) bad(a, "smoothing length h", ps_.h[a]);
-            if (!std::isfinite(ps_.u[a]) || (Phys::eos_type::evolves_energy && ps_.u[a] < 0))
-                bad(a, "internal energy u", ps_.u[a]);
-            if (ps_.is_fixed(a) && !(ps_.rho[a] > 0)) bad(a, "(fixed particle) density rho", ps_.rho[a]);
-            for (int k = 0; k < dim; ++k) {
-                if (!std::isfinite(ps_.x(a, k))) bad(a, "a non-finite position component", ps_.x(a, k));
-                if (box_.periodic[k]) {
-                    const real_type w = box_.wrap(k, ps_.x(a, k));
-                    if (w != ps_.x(a, k)) { ps_.x(a, k) = w; ++wrapped; }
-                }
-            }
-            for (int k = 0; k < vdim; ++k) {
-                if (!std::isfinite(ps_.v(a, k))) bad(a, "a non-finite velocity component", ps_.v(a, k));
-                if (!std::isfinite(ps_.B(a, k))) bad(a, "a non-finite magnetic field component", ps_.B(a, k));
-            }
-        }
-        wrapped_ = wrapped;
-    }
-
 public:
     /// Number of particles that validation wrapped back into the periodic box.
     index_t wrapped_at_setup() const noexcept { return wrapped_; }
+
+    // --- checkpoint/restart (io/checkpoint.hpp) ---------------------------------------------------------------
+    /// The time-step state carried from one step to the next besides the particles.
+    struct StepState {
+        real_type time, timestep, parabolic_timestep;
+        long steps;
+    };
+    StepState step_state() const noexcept { return {t_, dt_, dt_parabolic_, steps_}; }
+    /// Restores that state (with the particles, assigned through particles()); recomputes nothing.
+    void restore_step_state(const StepState& s) noexcept {
+        t_ = s.time;
+        dt_ = s.timestep;
+        dt_parabolic_ = s.parabolic_timestep;
+        steps_ = s.steps;
+    }
 
 private:
     Phys phys_;
     box_type box_;
     particles_type ps_;
     neighbours::CellGrid<dim, real_type> grid_;
-    neighbours::CsrList list_;
+    neighbours::CsrList gather_;  ///< |r_ab| < R h_a from the last density pass
+    neighbours::CsrList list_;    ///< symmetric list of the last compute_density_and_neighbours()
     hydro::DensityStats dstats_;
     hydro::ForceStats fstats_;
     typename particles_type::template Vectors<vdim> J_diff_, D_diff_;  ///< super-timestepping: parabolic J and D

@@ -49,7 +49,7 @@ TEST_CASE("an h iteration that cannot converge names the particle", "[density][e
     auto make = [&] {
         return spmhd::test::periodic_lattice(phys, 16, 0.4, still<2>, [](const auto&) { return 1.0; });
     };
-    CHECK_THROWS_AS(make(), spmhd::PhysicsError);
+    CHECK_THROWS_AS(make(), spmhd::InputError);  // at set-up: the initial state cannot be evolved (bad input)
     CHECK_THROWS_WITH(make(), Catch::Contains("smoothing length of particle") && Catch::Contains("did not converge") &&
                                   Catch::Contains("candidate neighbours") && Catch::Contains("last h values"));
 }
