@@ -90,11 +90,10 @@ public:
         using K = typename Phys::kernel_type;
         const real_type R = real_type(K::support);
         const index_t n = ps_.size();
-        // grid cells of the typical kernel radius R h: the density pass works cell by cell (queries reach further
-        // for large h)
-        grid_.build(box_, ps_.x, neighbours::typical_cell_size(ps_.h, R));
+        // grid cells sized to half the typical list radius (queries reach further for large h)
+        grid_.build(box_, ps_.x, real_type(0.5 * 1.25) * neighbours::typical_cell_size(ps_.h, R));
         dstats_ = hydro::compute_density<K>(box_, ps_, grid_, real_type(phys_.hfact), real_type(phys_.h_tolerance),
-                                            phys_.max_h_iterations, solve_fixed, &gather_);
+                                            phys_.max_h_iterations, solve_fixed);
         if (solve_fixed)
             for (index_t a = 0; a < n; ++a)
                 if (ps_.is_fixed(a)) ps_.divv[a] = 0, ps_.shear2[a] = 0;
@@ -142,11 +141,12 @@ public:
         return e;
     }
 
-    /// Density and equation of state (compute_density), then the symmetric neighbour list at the current positions:
-    /// the union of the density pass's gather list and its transpose (no second grid query).
+    /// Density and equation of state (compute_density), then the symmetric neighbour list at the current positions.
     void compute_density_and_neighbours() {
-        compute_density();
-        list_ = neighbours::symmetric_from_gather(gather_);
+        using K = typename Phys::kernel_type;
+        const real_type R = real_type(K::support);
+        compute_density();  // its grid (same positions) serves the list too: the list does not depend on the cell size
+        list_ = neighbours::build(grid_, box_, ps_.x, ps_.h, R, neighbours::symmetric);
     }
 
     /// Density, equation of state, forces (and induction), timestep.  With nonideal::SuperTimestepping the force
@@ -277,11 +277,13 @@ private:
         for (index_t a = 0; a < ps_.size(); ++a) ps_.B.row(a) = ps_.rho[a] * ps_.Bevol.row(a);
     }
 
-    /// B = grad alpha_E x grad beta_E from SPH gradients over the density pass's gather list (2D: beta_E = z, so
+    /// B = grad alpha_E x grad beta_E from SPH gradients over the symmetric list (2D: beta_E = z, so
     /// B = (d alpha/dy, -d alpha/dx, 0)); grad A_a = -1/(Omega_a rho_a) sum_b m_b (A_a - A_b) F_ab(h_a) rhat.
     void euler_field() {
         using K = typename Phys::kernel_type;
-        const auto& gather = gather_;
+        const real_type R = real_type(K::support);
+        grid_.build(box_, ps_.x, real_type(0.5) * neighbours::typical_cell_size(ps_.h, R));
+        const auto gather = neighbours::build(grid_, box_, ps_.x, ps_.h, R, neighbours::gather);
         const index_t n = ps_.size();
 #pragma omp parallel for schedule(dynamic, 64)
         for (index_t a = 0; a < n; ++a) {
@@ -401,28 +403,12 @@ public:
     /// Number of particles that validation wrapped back into the periodic box.
     index_t wrapped_at_setup() const noexcept { return wrapped_; }
 
-    // --- checkpoint/restart (io/checkpoint.hpp) ---------------------------------------------------------------
-    /// The time-step state carried from one step to the next besides the particles.
-    struct StepState {
-        real_type time, timestep, parabolic_timestep;
-        long steps;
-    };
-    StepState step_state() const noexcept { return {t_, dt_, dt_parabolic_, steps_}; }
-    /// Restores that state (with the particles, assigned through particles()); recomputes nothing.
-    void restore_step_state(const StepState& s) noexcept {
-        t_ = s.time;
-        dt_ = s.timestep;
-        dt_parabolic_ = s.parabolic_timestep;
-        steps_ = s.steps;
-    }
-
 private:
     Phys phys_;
     box_type box_;
     particles_type ps_;
     neighbours::CellGrid<dim, real_type> grid_;
-    neighbours::CsrList gather_;  ///< |r_ab| < R h_a from the last density pass
-    neighbours::CsrList list_;    ///< symmetric list of the last compute_density_and_neighbours()
+    neighbours::CsrList list_;
     hydro::DensityStats dstats_;
     hydro::ForceStats fstats_;
     typename particles_type::template Vectors<vdim> J_diff_, D_diff_;  ///< super-timestepping: parabolic J and D
