@@ -56,6 +56,9 @@ target_link_libraries(spmhd INTERFACE Eigen3::Eigen OpenMP::OpenMP_CXX)
 # Warnings for spmhd's own tests, examples and benchmarks only: never exported, never installed.
 include(SpmhdWarnings)  # spmhd_warnings
 
+# Optional components: spmhd::hdf5 (snapshots, checkpoints) and toml++ (the drivers' --config).
+include(SpmhdOptionalDeps)
+
 # --- extras (top-level builds only, by default) -------------------------------------------------------------
 if(SPMHD_BUILD_TESTS)
     spmhd_require_package(Catch2 2.13 DEBIAN catch2)

@@ -37,7 +37,15 @@ foreach(rel IN LISTS unit_sources)
     if(stem MATCHES "_slow$")
         list(APPEND labels slow)
     endif()
+    # tests/unit/io/ needs the HDF5 component (spmhd::hdf5)
+    if(area STREQUAL "io" AND NOT SPMHD_HAVE_HDF5)
+        message(STATUS "spmhd: ${target} not built (HDF5 not found: apt-get install libhdf5-dev)")
+        continue()
+    endif()
     spmhd_add_catch_test(${target} "${CMAKE_CURRENT_SOURCE_DIR}/unit/${rel}" LABELS ${labels})
+    if(area STREQUAL "io")
+        target_link_libraries(${target} PRIVATE spmhd::hdf5)
+    endif()
 endforeach()
 
 # Static tests (concepts and traits checked with static_assert, plus any run-time cases).
@@ -54,8 +62,11 @@ foreach(source IN LISTS compile_fail_sources)
     spmhd_add_compile_fail_test("${source}")
 endforeach()
 
-# Every public header compiles on its own.
+# Every public header compiles on its own (the HDF5 ones with spmhd::hdf5, or not at all without HDF5).
 spmhd_add_headers_check(spmhd_headers_check "${PROJECT_SOURCE_DIR}/include")
+if(TARGET spmhd_headers_check AND SPMHD_HAVE_HDF5)
+    target_link_libraries(spmhd_headers_check PRIVATE spmhd::hdf5)
+endif()
 
 # Packaging: find_package() after install, and add_subdirectory().
 add_subdirectory(package)
