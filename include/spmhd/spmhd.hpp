@@ -17,3 +17,4 @@
 #include "spmhd/setup.hpp"
 #include "spmhd/diagnostics/conservation.hpp"
 #include "spmhd/diagnostics/divb.hpp"
+#include "spmhd/diagnostics/guards.hpp"
