@@ -35,3 +35,54 @@ foreach(source IN LISTS _driver_sources)
     set(_args "[[${_script}]] [[${CMAKE_BINARY_DIR}/driver_out/${name}]] [[${name}]] [[${_extra}]]")
     cmake_language(EVAL CODE "cmake_language(DEFER DIRECTORY [[${PROJECT_SOURCE_DIR}]] CALL spmhd_add_driver_tests ${_args})")
 endforeach()
+
+# Run control from examples/common (check_run_control.cmake): --dry-run for every driver; --config (one driver:
+# the code is shared); bit-identical restarts for a hydro, an MHD and a super-timestepped driver (HDF5 builds).
+function(spmhd_add_run_control_tests)
+    # restart cases: <test name>|<driver>|<t_end>|<t_end/2>|<extra args separated by ,> (defined here: this runs
+    # deferred, in the top-level directory's scope)
+    set(restart_cases
+        "sod|shock_tube|0.1|0.05|--problem,sod,--av,cullen-dehnen"
+        "brio_wu|shock_tube|0.06|0.03|--problem,brio-wu"
+        "ohmic_sts|ohmic_diffusion|0.04|0.02|--sts,on,--eta,0.05")
+    set(SPMHD_DRIVER_ARGS_sedov --dim 2)
+    set(script "${CMAKE_CURRENT_FUNCTION_LIST_DIR}/check_run_control.cmake")
+    set(env "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")
+    foreach(source IN LISTS ARGN)
+        get_filename_component(name "${source}" NAME_WE)
+        if(NOT TARGET ${name})
+            continue()
+        endif()
+        list(JOIN SPMHD_DRIVER_ARGS_${name} "|" extra)
+        add_test(NAME driver.${name}.dry_run COMMAND "${CMAKE_COMMAND}" -DDRIVER=$<TARGET_FILE:${name}> -DNAME=${name}
+                 "-DEXTRA_ARGS=${extra}" -DOUT_DIR=${CMAKE_BINARY_DIR}/driver_out/${name}_dry_run -DMODE=dry_run -P "${script}")
+        set_tests_properties(driver.${name}.dry_run PROPERTIES LABELS driver TIMEOUT 300 ENVIRONMENT "${env}")
+    endforeach()
+    if(TARGET shock_tube AND SPMHD_HAVE_TOML)
+        add_test(NAME driver.config COMMAND "${CMAKE_COMMAND}" -DDRIVER=$<TARGET_FILE:shock_tube> -DNAME=shock_tube
+                 -DOUT_DIR=${CMAKE_BINARY_DIR}/driver_out/config -DMODE=config -P "${script}")
+        set_tests_properties(driver.config PROPERTIES LABELS driver TIMEOUT 300 ENVIRONMENT "${env}")
+    endif()
+    if(NOT SPMHD_HAVE_HDF5)
+        message(STATUS "spmhd: restart tests not registered (HDF5 not found: apt-get install libhdf5-dev)")
+        return()
+    endif()
+    foreach(case IN LISTS restart_cases)
+        string(REPLACE "|" ";" f "${case}")
+        list(GET f 0 test)
+        list(GET f 1 driver)
+        list(GET f 2 tend)
+        list(GET f 3 half)
+        list(GET f 4 extra)
+        string(REPLACE "," "|" extra "${extra}")
+        if(NOT TARGET ${driver})
+            continue()
+        endif()
+        add_test(NAME driver.restart.${test} COMMAND "${CMAKE_COMMAND}" -DDRIVER=$<TARGET_FILE:${driver}> -DNAME=${driver}
+                 "-DEXTRA_ARGS=${extra}" -DTEND=${tend} -DTEND_HALF=${half}
+                 -DOUT_DIR=${CMAKE_BINARY_DIR}/driver_out/restart_${test} -DMODE=restart -P "${script}")
+        set_tests_properties(driver.restart.${test} PROPERTIES LABELS "driver;io" TIMEOUT 300 ENVIRONMENT "${env}")
+    endforeach()
+endfunction()
+list(JOIN _driver_sources "]] [[" _sources)
+cmake_language(EVAL CODE "cmake_language(DEFER DIRECTORY [[${PROJECT_SOURCE_DIR}]] CALL spmhd_add_run_control_tests [[${_sources}]])")

@@ -82,6 +82,8 @@ public:
         for (double e : extra) f_ << ',' << e;
         f_ << '\n';
     }
+    /// A row written verbatim (the rows of an earlier run continued after a restart).
+    void raw(const std::string& row) { f_ << row << '\n'; }
     void flush() {
         f_.flush();
         if (!f_) throw std::runtime_error("spmhd::io: writing globals.csv failed");

@@ -22,6 +22,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <string>
@@ -91,9 +92,13 @@ void write_field(hid_t group, const std::string& name, const Cols& cols, int wid
     unit_attributes(set.id(), u, d, description);
 }
 
+/// The shortest of %.15g, %.16g, %.17g that reads back as exactly x.
 inline std::string number(double x) {
     char buf[32];
-    std::snprintf(buf, sizeof buf, "%.17g", x);
+    for (int digits = 15; digits <= 17; ++digits) {
+        std::snprintf(buf, sizeof buf, "%.*g", digits, x);
+        if (std::strtod(buf, nullptr) == x) break;
+    }
     return buf;
 }
 

@@ -80,6 +80,13 @@ public:
     /// Number of force evaluations (System::compute_rates calls) so far: one a step.
     long force_evaluations() const noexcept { return force_evaluations_; }
 
+    // --- checkpoint/restart: the counters are the only state carried from one step to the next ---
+    struct Counters {
+        long force_evaluations = 0;
+    };
+    Counters counters() const noexcept { return {force_evaluations_}; }
+    void restore(const Counters& c) noexcept { force_evaluations_ = c.force_evaluations; }
+
 private:
     time::detail::KickDriftKick kdk_;
     long force_evaluations_ = 0;

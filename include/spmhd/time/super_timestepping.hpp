@@ -116,6 +116,25 @@ public:
     /// dt / min(timestep(), parabolic_timestep()), each from the state at the start of the step.
     double explicit_steps() const noexcept { return explicit_steps_; }
 
+    // --- checkpoint/restart: the counters are the only state carried from one step to the next ---
+    struct Counters {
+        long force_evaluations = 0, density_evaluations = 0, diffusion_evaluations = 0, super_steps = 0;
+        int max_stages_used = 0;
+        double explicit_steps = 0;
+    };
+    Counters counters() const noexcept {
+        return {force_evaluations_, density_evaluations_, diffusion_evaluations_, super_steps_, max_stages_used_,
+                explicit_steps_};
+    }
+    void restore(const Counters& c) noexcept {
+        force_evaluations_ = c.force_evaluations;
+        density_evaluations_ = c.density_evaluations;
+        diffusion_evaluations_ = c.diffusion_evaluations;
+        super_steps_ = c.super_steps;
+        max_stages_used_ = c.max_stages_used;
+        explicit_steps_ = c.explicit_steps;
+    }
+
 private:
     using Vectors = Eigen::Array<double, Eigen::Dynamic, 3, Eigen::ColMajor>;
     using Scalars = Eigen::Array<double, Eigen::Dynamic, 1>;
