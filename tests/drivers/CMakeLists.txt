@@ -83,6 +83,38 @@ function(spmhd_add_run_control_tests)
                  -DOUT_DIR=${CMAKE_BINARY_DIR}/driver_out/restart_${test} -DMODE=restart -P "${script}")
         set_tests_properties(driver.restart.${test} PROPERTIES LABELS "driver;io" TIMEOUT 300 ENVIRONMENT "${env}")
     endforeach()
+    # snapshots opened by h5py and yt (Debian's python3-h5py and python3-yt, installed by scripts/install-deps.sh):
+    # a 3D hydro and a 3D MHD run (yt 4.1's swift frontend handles Dimension = 3 only)
+    find_program(SPMHD_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)  # Debian's, which has the packages
+    find_program(SPMHD_PYTHON3 python3)
+    set(have_py FALSE)
+    if(SPMHD_PYTHON3)
+        execute_process(COMMAND "${SPMHD_PYTHON3}" -c "import h5py, yt" RESULT_VARIABLE py_rc OUTPUT_QUIET ERROR_QUIET)
+        if(py_rc EQUAL 0)
+            set(have_py TRUE)
+        endif()
+    endif()
+    if(NOT have_py)
+        message(STATUS "spmhd: snapshot tests with yt and h5py not registered: ${SPMHD_PYTHON3} cannot import h5py and "
+                       "yt (apt-get install python3-h5py python3-yt, or scripts/install-deps.sh)")
+        return()
+    endif()
+    foreach(case "sedov_3d|sedov|--dim,3,--nx,10" "div_advection_3d|div_advection|--dim,3,--nx,10")
+        string(REPLACE "|" ";" f "${case}")
+        list(GET f 0 test)
+        list(GET f 1 driver)
+        list(GET f 2 extra)
+        string(REPLACE "," "|" extra "${extra}")
+        if(NOT TARGET ${driver})
+            continue()
+        endif()
+        add_test(NAME driver.snapshot_yt.${test} COMMAND "${CMAKE_COMMAND}" -DDRIVER=$<TARGET_FILE:${driver}>
+                 -DNAME=${driver} "-DEXTRA_ARGS=${extra}" -DPYTHON=${SPMHD_PYTHON3}
+                 -DSCRIPT=${CMAKE_CURRENT_FUNCTION_LIST_DIR}/check_snapshot.py
+                 -DOUT_DIR=${CMAKE_BINARY_DIR}/driver_out/snapshot_${test}
+                 -P "${CMAKE_CURRENT_FUNCTION_LIST_DIR}/check_snapshot_python.cmake")
+        set_tests_properties(driver.snapshot_yt.${test} PROPERTIES LABELS "driver;io" TIMEOUT 300 ENVIRONMENT "${env}")
+    endforeach()
 endfunction()
 list(JOIN _driver_sources "]] [[" _sources)
 cmake_language(EVAL CODE "cmake_language(DEFER DIRECTORY [[${PROJECT_SOURCE_DIR}]] CALL spmhd_add_run_control_tests [[${_sources}]])")
