@@ -256,7 +256,11 @@ void evolve_and_write_with(Stepper& stepper, Sys& sys, double t_end, const std::
             const double eta = done > 0 ? wall / done * (t_end - double(s.time())) : std::numeric_limits<double>::infinity();
             const double etot = spmhd::diagnostics::totals(s.particles()).etot;
             std::string divb = "";
-            if constexpr (mhd) divb = "  divB " + spmhd::detail::cat(spmhd::diagnostics::divb_error(s.particles()).mean);
+            if constexpr (mhd) {
+                char buf[48];
+                std::snprintf(buf, sizeof buf, "  divB %.2e", double(spmhd::diagnostics::divb_error(s.particles()).mean));
+                divb = buf;
+            }
             std::fprintf(stderr, "[%s] step %ld  t %.6g / %.6g (%.0f%%)  dt %.3e  N %lld  dE/E %.2e%s  ETA %s\n",
                          args ? args->program().c_str() : "run", s.steps(), double(s.time()), t_end,
                          t_end > 0 ? 100 * double(s.time()) / t_end : 100.0, double(s.time() - last_t),
