@@ -403,6 +403,21 @@ public:
     /// Number of particles that validation wrapped back into the periodic box.
     index_t wrapped_at_setup() const noexcept { return wrapped_; }
 
+    // --- checkpoint/restart (io/checkpoint.hpp) ---------------------------------------------------------------
+    /// The time-step state carried from one step to the next besides the particles.
+    struct StepState {
+        real_type time, timestep, parabolic_timestep;
+        long steps;
+    };
+    StepState step_state() const noexcept { return {t_, dt_, dt_parabolic_, steps_}; }
+    /// Restores that state (with the particles, assigned through particles()); recomputes nothing.
+    void restore_step_state(const StepState& s) noexcept {
+        t_ = s.time;
+        dt_ = s.timestep;
+        dt_parabolic_ = s.parabolic_timestep;
+        steps_ = s.steps;
+    }
+
 private:
     Phys phys_;
     box_type box_;
