@@ -1,0 +1,154 @@
+// SPDX-License-Identifier: MIT
+// Checkpoints: every ParticleData array and the time-step state come back bit for bit, and a run continued from a
+// checkpoint repeats the uninterrupted run exactly (hydro with a switch, MHD with cleaning, super-timestepping);
+// checkpoints of another run, snapshots and truncated files are refused by name.
+#include <catch2/catch.hpp>
+
+#include <spmhd/io/checkpoint.hpp>
+#include <spmhd/spmhd.hpp>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <numbers>
+#include <string>
+#include <vector>
+
+namespace {
+namespace fs = std::filesystem;
+using Sod = spmhd::Hydro<1, spmhd::kernel::CubicSpline, spmhd::eos::IdealGas,
+                         spmhd::dissipation::Viscosity<spmhd::switches::CullenDehnen>, spmhd::dissipation::Conductivity>;
+using BrioWu = spmhd::MHD<1, spmhd::kernel::CubicSpline, spmhd::eos::IdealGas, spmhd::dissipation::Viscosity<>,
+                          spmhd::dissipation::Conductivity, spmhd::dissipation::Resistivity<>>;
+using OhmicSts = spmhd::MHD<1, spmhd::kernel::QuinticSpline, spmhd::eos::IdealGas, spmhd::nonideal::Ohmic<>,
+                            spmhd::nonideal::SuperTimestepping>;
+
+std::string scratch(const std::string& name) {
+    fs::create_directories("io_scratch");
+    return "io_scratch/" + name;
+}
+
+/// Every array of two particle sets is bitwise equal (memcmp, so that -0 != 0 and NaN patterns count).
+template <class PS>
+void require_identical(PS& a, PS& b) {
+    REQUIRE(a.size() == b.size());
+    std::vector<std::pair<const char*, const void*>> left;
+    spmhd::io::for_each_particle_array(a, [&](const char* name, const auto& arr) { left.emplace_back(name, arr.data()); });
+    std::size_t k = 0;
+    spmhd::io::for_each_particle_array(b, [&](const char* name, const auto& arr) {
+        INFO("array " << name);
+        CHECK(std::memcmp(left[k++].second, arr.data(), sizeof(double) * std::size_t(arr.size())) == 0);
+    });
+    CHECK(a.fixed == b.fixed);
+}
+
+template <class Sys>
+spmhd::io::CheckpointState state_of(const Sys& sys) {
+    const auto s = sys.step_state();
+    return {double(s.time), double(s.timestep), double(s.parabolic_timestep), s.steps, {}};
+}
+
+/// Runs `make()` for 2n steps, and for n steps + checkpoint + restore into a fresh make() + n steps; the two final
+/// states must agree bit for bit.
+template <class Stepper, class Make>
+void check_continuation(Make make, int n, const std::string& file) {
+    auto straight = make();
+    Stepper s1;
+    for (int i = 0; i < 2 * n; ++i) s1.step(straight);
+
+    auto first = make();
+    Stepper s2;
+    for (int i = 0; i < n; ++i) s2.step(first);
+    const std::string path = scratch(file);
+    spmhd::io::write_checkpoint(path, first, state_of(first));
+    auto resumed = make();  // a new set-up at t = 0, overwritten by the checkpoint
+    const auto ck = spmhd::io::read_checkpoint<decltype(resumed)::dim, decltype(resumed)::vdim>(path);
+    spmhd::io::restore(resumed, ck, path);
+    require_identical(resumed.particles(), first.particles());
+    CHECK(resumed.time() == first.time());
+    CHECK(resumed.timestep() == first.timestep());
+    CHECK(resumed.steps() == long(n));
+    Stepper s3;
+    for (int i = 0; i < n; ++i) s3.step(resumed);
+    require_identical(resumed.particles(), straight.particles());
+    CHECK(resumed.time() == straight.time());
+    CHECK(resumed.steps() == straight.steps());
+    CHECK(resumed.time() > 0);
+}
+}  // namespace
+
+TEST_CASE("checkpoint: a continued run repeats the uninterrupted one bit for bit", "[io]") {
+    SECTION("hydro, Cullen & Dehnen switch (alpha and div v history in the state)") {
+        check_continuation<spmhd::Leapfrog>([] {
+            Sod phys;
+            phys.eos.gamma = 1.4;
+            return spmhd::setup::shock_tube(phys, spmhd::setup::sod(64));
+        }, 15, "sod.h5");
+    }
+    SECTION("MHD with constrained cleaning (B/rho and psi/c_h in the state)") {
+        check_continuation<spmhd::Leapfrog>([] {
+            BrioWu phys;
+            phys.eos.gamma = 2.0;
+            return spmhd::setup::shock_tube(phys, spmhd::setup::brio_wu(64));
+        }, 15, "bw.h5");
+    }
+    SECTION("super-timestepped Ohmic diffusion (RKL2)") {
+        check_continuation<spmhd::SuperTimestepLeapfrog>([] {
+            OhmicSts phys;
+            std::get<0>(phys.terms).coefficient.eta = 0.05;
+            typename spmhd::System<OhmicSts>::particles_type ps;
+            const int nx = 32;
+            spmhd::setup::add_lattice(ps, spmhd::Vec<1>::Zero(), std::array<spmhd::index_t, 1>{nx},
+                                      spmhd::Vec<1>::Constant(1.0 / nx), 1.0 / nx, 1.0, phys.eos.energy(1.0, 1.0),
+                                      phys.hfact);
+            for (spmhd::index_t a = 0; a < ps.size(); ++a) ps.B(a, 1) = 0.1 * std::sin(2 * std::numbers::pi * ps.x(a, 0));
+            return spmhd::System<OhmicSts>(phys, spmhd::Box<1>::fully_periodic(spmhd::Vec<1>::Zero(), spmhd::Vec<1>::Ones()), ps);
+        }, 5, "ohmic.h5");
+    }
+}
+
+TEST_CASE("checkpoint: counters, refusals of other runs, snapshots and truncated files", "[io]") {
+    Sod phys;
+    phys.eos.gamma = 1.4;
+    auto sys = spmhd::setup::shock_tube(phys, spmhd::setup::sod(32));
+    spmhd::Leapfrog lf;
+    for (int i = 0; i < 3; ++i) lf.step(sys);
+    auto st = state_of(sys);
+    st.counters["stepper:force_evaluations"] = double(lf.force_evaluations());
+    const std::string path = scratch("counters.h5");
+    spmhd::io::write_checkpoint(path, sys, st);
+    const auto ck = spmhd::io::read_checkpoint<1, 1>(path);
+    CHECK(ck.state.counters.at("stepper:force_evaluations") == 3.0);
+    CHECK(ck.state.steps == 3);
+    CHECK(ck.physics == spmhd::io::type_name<Sod>());
+    CHECK(spmhd::io::read_snapshot(path).n == std::uint64_t(sys.particles().size()));  // a checkpoint is a snapshot
+
+    SECTION("another composition") {
+        using Other = spmhd::Hydro<1, spmhd::kernel::QuinticSpline, spmhd::eos::IdealGas,
+                                   spmhd::dissipation::Viscosity<spmhd::switches::CullenDehnen>,
+                                   spmhd::dissipation::Conductivity>;
+        auto other = spmhd::setup::shock_tube(Other{}, spmhd::setup::sod(32));
+        CHECK_THROWS_WITH(spmhd::io::restore(other, ck, path), Catch::Contains("another physics composition"));
+    }
+    SECTION("another particle count") {
+        auto bigger = spmhd::setup::shock_tube(phys, spmhd::setup::sod(48));
+        CHECK_THROWS_WITH(spmhd::io::restore(bigger, ck, path), Catch::Contains("particles"));
+    }
+    SECTION("other dimensions") {
+        CHECK_THROWS_WITH((spmhd::io::read_checkpoint<2, 2>(path)), Catch::Contains("1D run"));
+    }
+    SECTION("a snapshot is not a checkpoint") {
+        const std::string snap = scratch("plain.hdf5");
+        spmhd::io::write_snapshot(snap, sys);
+        CHECK_THROWS_WITH((spmhd::io::read_checkpoint<1, 1>(snap)), Catch::Contains("not a checkpoint"));
+    }
+    SECTION("truncated") {
+        std::ifstream in(path, std::ios::binary);
+        std::vector<char> bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+        const std::string bad = scratch("truncated.h5");
+        std::ofstream(bad, std::ios::binary).write(bytes.data(), std::streamsize(bytes.size() * 3 / 4));
+        CHECK_THROWS_AS((spmhd::io::read_checkpoint<1, 1>(bad)), spmhd::io::h5::Error);
+    }
+}
