@@ -99,6 +99,17 @@ function(spmhd_add_run_control_tests)
                        "yt (apt-get install python3-h5py python3-yt, or scripts/install-deps.sh)")
         return()
     endif()
+    # tools/: the self-test and every plot script on fresh driver output
+    execute_process(COMMAND "${SPMHD_PYTHON3}" -c "import numpy, matplotlib" RESULT_VARIABLE mpl_rc OUTPUT_QUIET ERROR_QUIET)
+    if(mpl_rc EQUAL 0 AND TARGET shock_tube AND TARGET orszag_tang)
+        add_test(NAME tools.plots COMMAND "${CMAKE_COMMAND}" -DPYTHON=${SPMHD_PYTHON3} -DTOOLS=${PROJECT_SOURCE_DIR}/tools
+                 -DSHOCK_TUBE=$<TARGET_FILE:shock_tube> -DORSZAG_TANG=$<TARGET_FILE:orszag_tang>
+                 -DOUT_DIR=${CMAKE_BINARY_DIR}/driver_out/tools -P "${CMAKE_CURRENT_FUNCTION_LIST_DIR}/check_tools.cmake")
+        set_tests_properties(tools.plots PROPERTIES LABELS "tools;io" TIMEOUT 300 ENVIRONMENT "${env};MPLBACKEND=Agg")
+    elseif(NOT mpl_rc EQUAL 0)
+        message(STATUS "spmhd: tools.plots not registered: ${SPMHD_PYTHON3} cannot import numpy and matplotlib "
+                       "(apt-get install python3-numpy python3-matplotlib)")
+    endif()
     foreach(case "sedov_3d|sedov|--dim,3,--nx,10" "div_advection_3d|div_advection|--dim,3,--nx,10")
         string(REPLACE "|" ";" f "${case}")
         list(GET f 0 test)

@@ -65,6 +65,22 @@ def main():
         dim = int(h["Dimension"][0])
         print(f"h5py: {snap}: {n} particles, {dim}D, layout and attributes as expected")
 
+    # the XDMF companion: well-formed, and every DataItem names a dataset of the snapshot with its shape
+    import xml.etree.ElementTree as ET
+    xmf = snap[: -len(".hdf5")] + ".xmf"
+    items = ET.parse(xmf).getroot().iter("DataItem")
+    with h5py.File(snap, "r") as f:
+        count = 0
+        for item in items:
+            file, path = item.text.strip().split(":")
+            dims = tuple(int(d) for d in item.attrib["Dimensions"].split())
+            if file != snap.split("/")[-1] or path not in f or f[path].shape != dims:
+                fail(f"{xmf}: DataItem {item.text} {dims} does not match the snapshot")
+            count += 1
+        if count != len(f["PartType0"]):
+            fail(f"{xmf}: {count} DataItems for {len(f['PartType0'])} datasets")
+    print(f"xdmf: {xmf}: {count} DataItems, each a dataset of the snapshot with its shape")
+
     yt.set_log_level(40)
     ds = yt.load(snap)
     if type(ds).__name__ != "SwiftDataset":
