@@ -17,10 +17,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <limits>
 #include <map>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -98,13 +100,17 @@ inline std::string numbered(const std::string& dir, const char* stem, long n, co
 }
 
 /// globals.csv rows up to time t of an earlier run in the same directory, to be continued after a restart.
+/// Empty (start afresh) when the file is missing, has another header, or a row does not start with a number.
 inline std::vector<std::string> rows_until(const std::string& path, const std::string& header, double t) {
     std::ifstream f(path);
     std::string line;
     std::vector<std::string> rows;
     if (!std::getline(f, line) || line != header) return rows;
     while (std::getline(f, line)) {
-        if (std::stod(line.substr(0, line.find(','))) > t) break;
+        char* end = nullptr;
+        const double ti = std::strtod(line.c_str(), &end);
+        if (end == line.c_str() || *end != ',') return {};
+        if (ti > t) break;
         rows.push_back(line);
     }
     return rows;
@@ -163,21 +169,39 @@ void evolve_and_write_with(Stepper& stepper, Sys& sys, double t_end, const std::
     if (!rc.restart.empty()) {  // the state of the checkpoint, exactly; nothing is recomputed
         const auto ck = spmhd::io::read_checkpoint<Sys::dim, Sys::vdim>(rc.restart);
         spmhd::io::restore(sys, ck, rc.restart);
-        detail::load_counters(stepper, ck.state.counters);
-        const auto& c = ck.state.counters;
+        if (!(t_end >= double(sys.time())))
+            throw UsageError("--tend " + detail::number(t_end) + " is before the time of " + rc.restart + " (t = " +
+                             detail::number(double(sys.time())) + ")");
+        struct Counters {  // a missing counter: a checkpoint not written by a driver
+            const std::map<std::string, double>& map;
+            const std::string& path;
+            double at(const std::string& key) const {
+                const auto it = map.find(key);
+                if (it == map.end())
+                    throw UsageError("--restart " + path + ": /Checkpoint/Counters has no '" + key +
+                                     "' (not written by an spmhd driver)");
+                return it->second;
+            }
+        } c{ck.state.counters, rc.restart};
+        try {
+            detail::load_counters(stepper, ck.state.counters);
+        } catch (const std::out_of_range&) {
+            throw UsageError("--restart " + rc.restart + ": /Checkpoint/Counters lacks this stepper's counters "
+                             "(another stepper, or not written by an spmhd driver)");
+        }
         start.etot = c.at("run:etot0");
         for (int k = 0; k < Sys::vdim; ++k) start.momentum[k] = c.at(std::string("run:p0_") + "xyz"[k]);
         if (snaps.dt == c.at("run:snapshot_dt")) {  // the same schedule continues
             snaps.number = long(c.at("run:snapshot_number"));
             snaps.k = long(c.at("run:snapshot_k"));
             snaps.last = c.at("run:snapshot_last");
-        } else {
+        } else {  // a new interval: the next multiple of it after the restart time
             snaps.number = long(c.at("run:snapshot_number"));
-            snaps.k = long(std::floor(sys.time() / snaps.dt)) + 1;
+            if (snaps.on()) snaps.k = long(std::floor(double(sys.time()) / snaps.dt)) + 1;
         }
         ckpts.number = long(c.at("run:checkpoint_number"));
-        ckpts.k = snaps.dt == c.at("run:snapshot_dt") && ckpts.dt == c.at("run:checkpoint_dt")
-                      ? long(c.at("run:checkpoint_k")) : long(std::floor(sys.time() / ckpts.dt)) + 1;
+        if (ckpts.dt == c.at("run:checkpoint_dt")) ckpts.k = long(c.at("run:checkpoint_k"));
+        else if (ckpts.on()) ckpts.k = long(std::floor(double(sys.time()) / ckpts.dt)) + 1;
         ckpts.last = sys.time();
         std::fprintf(stderr, "%s: restarted from %s at t = %.17g, step %ld\n", args ? args->program().c_str() : "run",
                      rc.restart.c_str(), double(sys.time()), sys.steps());
