@@ -37,6 +37,10 @@ if(NOT SPMHD_WITH_HDF5 STREQUAL "OFF")
     endif()
 endif()
 
+if(SPMHD_WITH_HDF5 STREQUAL "OFF")
+    message(STATUS "spmhd: SPMHD_WITH_HDF5=OFF: snapshots, checkpoints and --restart are off (CSV output only)")
+endif()
+
 # toml++ (Debian ships it as a compiled library with its headers)
 set(SPMHD_HAVE_TOML OFF)
 if(NOT SPMHD_WITH_TOML STREQUAL "OFF")
@@ -51,6 +55,10 @@ if(NOT SPMHD_WITH_TOML STREQUAL "OFF")
         message(STATUS "spmhd: toml++ not found: the drivers' --config is OFF. To turn it on: "
                        "apt-get install libtomlplusplus-dev (or scripts/install-deps.sh), then reconfigure")
     endif()
+endif()
+
+if(SPMHD_WITH_TOML STREQUAL "OFF")
+    message(STATUS "spmhd: SPMHD_WITH_TOML=OFF: the drivers' --config is off")
 endif()
 
 # The git revision recorded in snapshots (/Code); "unknown" outside a checkout.
