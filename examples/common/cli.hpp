@@ -16,6 +16,7 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <random>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -402,7 +403,17 @@ inline void Parser::load_checkpoint(const std::string& path) {
 
 /// Create the output directory (and parents); a UsageError if that is impossible.  Not with --dry-run.
 inline std::string prepare_output(const std::string& dir) {
-    if (const Parser* p = detail::active_parser(); p && p->flag("dry-run")) return dir;  // --dry-run writes nothing
+    if (const Parser* p = detail::active_parser(); p && p->flag("dry-run")) {
+        // --dry-run writes nothing under DIR: a driver's own files go to a scratch directory removed at exit
+        struct Scratch {
+            std::filesystem::path path = std::filesystem::temp_directory_path() /
+                                         ("spmhd-dry-run-" + std::to_string(std::random_device{}()));
+            Scratch() { std::filesystem::create_directories(path); }
+            ~Scratch() { std::error_code ec; std::filesystem::remove_all(path, ec); }
+        };
+        static const Scratch scratch;
+        return scratch.path.string();
+    }
     std::error_code ec;
     std::filesystem::create_directories(dir, ec);
     if (ec || !std::filesystem::is_directory(dir)) throw UsageError("cannot create output directory '" + dir + "'");

@@ -53,7 +53,9 @@ inline void write_xdmf(const std::string& xdmf_path, const std::string& h5_path)
             const int precision = int(H5Tget_size(type.id()));
             f << "      <Attribute Name=\"" << name << "\" AttributeType=\"" << (cols == 3 ? "Vector" : "Scalar")
               << "\" Center=\"Node\">\n";
-            item(name, cols, is_float ? "Float" : is_unsigned ? "UInt" : "Int", precision);
+            const char* number = is_float ? "Float" : precision == 1 ? (is_unsigned ? "UChar" : "Char")
+                                                   : is_unsigned ? "UInt" : "Int";  // XDMF's NumberType names
+            item(name, cols, number, precision);
             f << "      </Attribute>\n";
         }
         f << "    </Grid>\n  </Domain>\n</Xdmf>\n";

@@ -26,8 +26,8 @@ using OhmicSts = spmhd::MHD<1, spmhd::kernel::QuinticSpline, spmhd::eos::IdealGa
                             spmhd::nonideal::SuperTimestepping>;
 
 std::string scratch(const std::string& name) {
-    fs::create_directories("io_scratch");
-    return "io_scratch/" + name;
+    fs::create_directories("io_scratch/checkpoint");  // one directory per test executable (ctest -j)
+    return "io_scratch/checkpoint/" + name;
 }
 
 /// Every array of two particle sets is bitwise equal (memcmp, so that -0 != 0 and NaN patterns count).

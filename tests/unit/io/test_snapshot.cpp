@@ -22,8 +22,8 @@ using BrioWu = spmhd::MHD<1, spmhd::kernel::CubicSpline, spmhd::eos::IdealGas, s
                           spmhd::dissipation::Conductivity, spmhd::dissipation::Resistivity<>>;
 
 std::string scratch(const std::string& name) {
-    fs::create_directories("io_scratch");
-    return "io_scratch/" + name;
+    fs::create_directories("io_scratch/snapshot");  // one directory per test executable (ctest -j)
+    return "io_scratch/snapshot/" + name;
 }
 
 std::vector<char> slurp(const std::string& path) {
