@@ -23,6 +23,7 @@ option(SPMHD_BUILD_EXAMPLES "Build the example drivers" ${PROJECT_IS_TOP_LEVEL})
 option(SPMHD_BUILD_BENCHMARKS "Build the Google benchmarks" ${PROJECT_IS_TOP_LEVEL})
 option(SPMHD_INSTALL "Generate the install target" ${PROJECT_IS_TOP_LEVEL})
 option(SPMHD_WERROR "Turn warnings into errors in spmhd's own tests, examples and benchmarks" OFF)
+option(SPMHD_EIGEN_SIMD "Let Eigen vectorise its own small fixed-size operations (blocks the compiler from vectorising the pair loops across pairs)" OFF)
 
 if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
     set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type (Debug, Release, RelWithDebInfo, MinSizeRel)" FORCE)
@@ -52,6 +53,12 @@ target_include_directories(spmhd INTERFACE
                            $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(spmhd INTERFACE Eigen3::Eigen OpenMP::OpenMP_CXX)
+# The pair loops are vectorised by the compiler across neighbour pairs.  Eigen's own SIMD on the 2- and 3-vectors
+# inside them (partial packets of one vector) defeats that: GCC and Clang then keep the loop scalar.  So every
+# target using spmhd builds Eigen without its explicit vectorisation (the same in all of them, as Eigen requires).
+if(NOT SPMHD_EIGEN_SIMD)
+    target_compile_definitions(spmhd INTERFACE EIGEN_DONT_VECTORIZE)
+endif()
 
 # Warnings for spmhd's own tests, examples and benchmarks only: never exported, never installed.
 include(SpmhdWarnings)  # spmhd_warnings

@@ -12,8 +12,9 @@
 #
 # Environment: BUILD_DIR (default build-bench), SPMHD_PROBE_DIR (default ../shared/probe from the repository
 #   root), THREADS (default "1"; e.g. "1 2"), REPS (default 5), MIN_TIME (default 0.2, seconds),
-#   FILTER (default '^(step|density|force)/64/'), CXX (compiler for the benchmarks; the probe always uses g++).
-# Arguments go to the benchmark binary.  Needs cmake, g++ and python3.
+#   BENCHES (default "bench_step bench_density bench_force bench_neighbours"), FILTER (default '/64/'),
+#   CXX (compiler for the benchmarks; the probe always uses g++).
+# Arguments go to every benchmark binary.  Needs cmake, g++ and python3.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
@@ -22,7 +23,8 @@ probe_dir="${SPMHD_PROBE_DIR:-../shared/probe}"
 read -ra threads <<< "${THREADS:-1}"
 reps="${REPS:-5}"
 min_time="${MIN_TIME:-0.2}"
-filter="${FILTER:-^(step|density|force)/64/}"
+filter="${FILTER:-/64/}"
+read -ra benches <<< "${BENCHES:-bench_step bench_density bench_force bench_neighbours}"
 
 if [ ! -f "$probe_dir/pairkernel.cpp" ]; then
     echo "bench-probe: $probe_dir/pairkernel.cpp not found (set SPMHD_PROBE_DIR)" >&2
@@ -34,7 +36,7 @@ if [ -n "${CXX:-}" ]; then
     configure+=("-DCMAKE_CXX_COMPILER=$CXX")
 fi
 "${configure[@]}" >/dev/null
-cmake --build "$build_dir" --target bench_hydro -j "$(nproc)" >/dev/null
+cmake --build "$build_dir" --target "${benches[@]}" -j "$(nproc)" >/dev/null
 mkdir -p "$build_dir/probe"
 g++ -O3 -march=native -fno-math-errno -fopenmp "$probe_dir/pairkernel.cpp" -o "$build_dir/probe/pairkernel"
 
@@ -49,17 +51,19 @@ run_probe() {
 echo "== probe (before)"
 run_probe before
 for t in "${threads[@]}"; do
-    echo "== bench_hydro, OMP_NUM_THREADS=$t"
-    OMP_NUM_THREADS="$t" "$build_dir/benchmarks/bench_hydro" \
-        --benchmark_filter="$filter" --benchmark_repetitions="$reps" --benchmark_min_time="$min_time" \
-        --benchmark_display_aggregates_only=true \
-        --benchmark_out="$out/bench_t$t.json" --benchmark_out_format=json "$@"
+    for b in "${benches[@]}"; do
+        echo "== $b, OMP_NUM_THREADS=$t"
+        OMP_NUM_THREADS="$t" "$build_dir/benchmarks/$b" \
+            --benchmark_filter="$filter" --benchmark_repetitions="$reps" --benchmark_min_time="$min_time" \
+            --benchmark_display_aggregates_only=true \
+            --benchmark_out="$out/${b}_t$t.json" --benchmark_out_format=json "$@"
+    done
 done
 echo "== probe (after)"
 run_probe after
 
 python3 - "$out" "${threads[@]}" <<'EOF'
-import json, re, statistics, sys
+import glob, json, re, statistics, sys
 
 out, threads = sys.argv[1], sys.argv[2:]
 
@@ -78,14 +82,17 @@ print(f"\nprobe unit (1 thread, interior-mean neighbours): wall {pw:.1f} ns/part
 
 def load(t):
     runs = {}
-    for b in json.load(open(f"{out}/bench_t{t}.json"))["benchmarks"]:
+    for path in sorted(glob.glob(f"{out}/*_t{t}.json")):
+      for b in json.load(open(path))["benchmarks"]:
         if b.get("run_type") != "iteration" or "t_per_particle" not in b:
             continue
-        r = runs.setdefault(b["run_name"].removesuffix("/real_time"), {"wall": [], "cpu": [], "pair": [], "nb": []})
+        r = runs.setdefault(b["run_name"].removesuffix("/real_time"),
+                            {"wall": [], "cpu": [], "pair": [], "nb": [], "gflops": []})
         r["wall"].append(b["t_per_particle"] * 1e9)
         r["cpu"].append(b["t_per_particle"] * 1e9 * b["cpu_time"] / b["real_time"])
         r["pair"].append(b["t_per_pair"] * 1e9)
         r["nb"].append(b["neighbours"])
+        r["gflops"].append(b.get("gflops", 0.0))
     return runs
 
 results = {t: load(t) for t in threads}
@@ -93,7 +100,7 @@ med = statistics.median
 for t in threads:
     print(f"\nOMP_NUM_THREADS={t}: medians of {len(next(iter(results[t].values()))['wall'])} repetitions "
           f"(wall clock; [min, max] of ns/particle)")
-    head = f"{'benchmark':<16}{'ns/particle':>12}{'[min, max]':>20}{'ns/pair':>10}{'neighbours':>12}{'probe units':>13}"
+    head = f"{'benchmark':<28}{'ns/particle':>12}{'[min, max]':>20}{'ns/pair':>10}{'neighbours':>12}{'GFLOP/s':>9}{'probe units':>13}"
     if t == "1":
         head += f"{'CPU ns/part':>13}{'CPU units':>11}"
     if t != threads[0]:
@@ -101,8 +108,8 @@ for t in threads:
     print(head)
     for name, r in results[t].items():
         w = med(r["wall"])
-        line = (f"{name:<16}{w:>12.1f}{'[%.1f, %.1f]' % (min(r['wall']), max(r['wall'])):>20}"
-                f"{med(r['pair']):>10.2f}{med(r['nb']):>12.2f}{w / pw:>13.3f}")
+        line = (f"{name:<28}{w:>12.1f}{'[%.1f, %.1f]' % (min(r['wall']), max(r['wall'])):>20}"
+                f"{med(r['pair']):>10.2f}{med(r['nb']):>12.2f}{med(r['gflops']):>9.2f}{w / pw:>13.3f}")
         if t == "1":
             c = med(r["cpu"])
             line += f"{c:>13.1f}{c / pc:>11.3f}"

@@ -4,3 +4,4 @@
 
 #include "spmhd/neighbours/cell_grid.hpp"
 #include "spmhd/neighbours/neighbour_list.hpp"
+#include "spmhd/neighbours/tree.hpp"

@@ -34,12 +34,15 @@ struct Box {
 
     /// Replace r_ab by its nearest periodic image (exactly antisymmetric: image(-d) == -image(d)).
     void minimum_image(Vec<Dim, Real>& d) const noexcept {
-        for (int k = 0; k < Dim; ++k) {
-            if (!periodic[k]) continue;
-            const Real L = length(k);
-            if (d[k] > Real(0.5) * L) d[k] -= L;
-            else if (d[k] < Real(-0.5) * L) d[k] += L;
-        }
+        for (int k = 0; k < Dim; ++k) minimum_image_component(k, d[k]);
+    }
+
+    /// The minimum image of one component d_k of a separation (unchanged in an open direction).
+    void minimum_image_component(int k, Real& dk) const noexcept {
+        if (!periodic[k]) return;
+        const Real L = length(k);
+        if (dk > Real(0.5) * L) dk -= L;
+        else if (dk < Real(-0.5) * L) dk += L;
     }
 
     /// Wrap a coordinate in a periodic direction into [lo, hi).

@@ -38,7 +38,9 @@ struct TriccoPrice {
     template <class PS> void initialise(PS& ps) const { update(ps, 0); }
     template <class PS> void update(PS& ps, typename PS::real_type) const {
         using Real = typename PS::real_type;
-        for (index_t a = 0; a < ps.size(); ++a) {
+        const index_t n = ps.size();
+#pragma omp parallel for schedule(static)
+        for (index_t a = 0; a < n; ++a) {
             const Real Bnorm = ps.B.row(a).matrix().norm();
             const Real x = ps.gradB[a] * ps.h[a];
             ps.alphaB[a] = x == 0 ? Real(0) : x < Real(alpha_max) * Bnorm ? x / Bnorm : Real(alpha_max);

@@ -46,6 +46,7 @@ struct MorrisMonaghan {
     template <class PS> void update(PS& ps, typename PS::real_type dt) const {
         using Real = typename PS::real_type;
         const index_t n = ps.size();
+#pragma omp parallel for schedule(static)
         for (index_t a = 0; a < n; ++a) {
             if (ps.is_fixed(a)) continue;
             const Real inv_tau = Real(sigma) * ps.cs[a] / ps.h[a];
@@ -85,6 +86,7 @@ struct CullenDehnen {
     template <class PS> void update(PS& ps, typename PS::real_type dt) const {
         using Real = typename PS::real_type;
         const index_t n = ps.size();
+#pragma omp parallel for schedule(static)
         for (index_t a = 0; a < n; ++a) {
             if (ps.is_fixed(a)) { ps.divv_prev[a] = ps.divv[a]; continue; }
             const Real ddivv_dt = dt > 0 ? (ps.divv[a] - ps.divv_prev[a]) / dt : Real(0);

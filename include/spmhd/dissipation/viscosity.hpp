@@ -40,20 +40,20 @@ struct Viscosity {
     template <int Dim, int VDim, class Real>
     void pair(const Pair<Dim, VDim, Real>& p, Rates<VDim, Real>& r) const noexcept {
         if constexpr (requires { alpha_switch.pair(p, r); }) alpha_switch.pair(p, r);
-        if (p.vdotr >= 0) return;
-        const Real w = -p.vdotr;  // > 0
+        // branch-free (the force loop is vectorised): w = max(0, -v_ab.rhat) switches the term off for receding pairs
+        const Real w = std::max(Real(0), -p.vdotr);
         const Real vsig_a = p.alpha_a * p.cf_a + Real(beta) * w;
         const Real vsig_b = p.alpha_b * p.cf_b + Real(beta) * w;
         const Real ga = Real(0.5) * vsig_a * p.Fa / (p.rho_a * p.Omega_a);  // <= 0
         const Real gb = Real(0.5) * vsig_b * p.Fb / (p.rho_b * p.Omega_b);
-        if (transverse) {
-            r.dv += p.m_b * (ga + gb) * p.v_ab;
-            r.du -= p.m_b * ga * p.v_ab.squaredNorm();
-        } else {
-            // q^a/(rho_a^2 Omega_a) F_a = -1/2 v_sig,a (v.rhat) F_a/(rho_a Omega_a) = ga w
-            r.dv.template head<Dim>() -= p.m_b * (ga + gb) * w * p.rhat;
-            r.du -= p.m_b * ga * w * w;
-        }
+        // transverse (Price et al. 2018, eq. 40: q along v_ab) or along rhat, blended without a branch
+        const Real t = transverse ? Real(1) : Real(0);
+        const Real on = w > 0 ? Real(1) : Real(0);
+        const Real mg = p.m_b * (ga + gb);
+        r.dv += (t * on * mg) * p.v_ab;
+        // q^a/(rho_a^2 Omega_a) F_a = -1/2 v_sig,a (v.rhat) F_a/(rho_a Omega_a) = ga w
+        r.dv.template head<Dim>() -= ((Real(1) - t) * mg * w) * p.rhat;
+        r.du -= p.m_b * ga * (t * on * p.v_ab.squaredNorm() + (Real(1) - t) * w * w);
     }
 };
 

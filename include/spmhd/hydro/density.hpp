@@ -7,6 +7,8 @@
 #include "spmhd/core/particles.hpp"
 #include "spmhd/kernel/evaluate.hpp"
 #include "spmhd/neighbours/cell_grid.hpp"
+#include "spmhd/neighbours/neighbour_list.hpp"
+#include "spmhd/neighbours/tree.hpp"
 
 #include <algorithm>
 #include <array>
@@ -14,6 +16,7 @@
 #include <limits>
 #include <sstream>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace spmhd::hydro {
@@ -38,6 +41,88 @@ std::string h_failure_message(index_t a, const Vec<Dim, Real>& xa, int iteration
     for (int k = std::max(0, iterations - 8); k < iterations; ++k) os << ' ' << history[static_cast<std::size_t>(k % 8)];
     return os.str();
 }
+
+/// The candidate neighbours of a group of particles (the particles of one grid cell, or one particle), copied
+/// once into contiguous arrays so that every kernel sum over them is one unit-stride vectorised loop: every
+/// particle within `radius` of the group's bounding box [lo, hi], with its position, the periodic shift of the
+/// image found (r_ab = (x_a - x_b) - shift, bitwise what Box::minimum_image gives), mass and velocity.
+/// In a direction where the query wraps the whole periodic box (`image`), the shift is 0 and each pair takes the
+/// minimum image instead.  Also per-candidate scratch for one member at a time.
+template <int Dim, class Real>
+struct Candidates {
+    std::vector<index_t> index;
+    std::array<std::vector<Real>, Dim> x, shift, v;
+    std::vector<Real> m;
+    std::vector<Real> r2;                 ///< scratch: |r_ab|^2 for the current member a
+    std::array<std::vector<Real>, Dim> d;  ///< scratch: r_ab for the current member a
+    std::array<bool, Dim> image{};
+    Real radius = 0;
+    Vec<Dim, Real> lo, hi;
+    std::size_t count = 0;
+
+    std::size_t size() const noexcept { return count; }
+    /// Make room for n candidates (sizes only grow, so steady state allocates nothing).
+    void reserve(std::size_t n) {
+        if (n <= index.size()) return;
+        n = std::max(n, 2 * index.size());
+        index.resize(n);
+        m.resize(n);
+        r2.resize(n);
+        for (int k = 0; k < Dim; ++k) {
+            const auto kk = static_cast<std::size_t>(k);
+            x[kk].resize(n); shift[kk].resize(n); v[kk].resize(n); d[kk].resize(n);
+        }
+    }
+    /// True when every particle within `reach` of xa is among the candidates.
+    bool covers(const Vec<Dim, Real>& xa, Real reach) const noexcept {
+        return reach <= radius && (xa.array() >= lo.array()).all() && (xa.array() <= hi.array()).all();
+    }
+};
+
+/// Fill c with every particle within `radius` of the box [lo, hi]: the grid's cells near the box, then a distance
+/// test per particle, appended without a branch (written at the end, kept by advancing the count).
+template <class Search, int Dim, int VDim, class Real>
+void collect_candidates(const Search& grid, const Box<Dim, Real>& box,
+                        const ParticleData<Dim, VDim, Real>& ps, const Vec<Dim, Real>& lo, const Vec<Dim, Real>& hi,
+                        Real radius, Candidates<Dim, Real>& c) {
+    c.count = 0;
+    c.lo = lo;
+    c.hi = hi;
+    c.radius = radius;
+    const Vec<Dim, Real> centre = Real(0.5) * (lo + hi), half = Real(0.5) * (hi - lo);
+    const Real rr = radius * radius;
+    grid.for_each_cell(lo, hi, radius, [&](std::size_t first, std::size_t last, const std::array<Real, Dim>& shift,
+                                           const std::array<bool, Dim>& full) {
+        c.image = full;
+        c.reserve(c.count + (last - first));
+        std::size_t n = c.count;
+        Real L[Dim], half_L[Dim];  // minimum image as selects: half_L = infinity where the query gives the image
+        for (int k = 0; k < Dim; ++k) {
+            L[k] = box.length(k);
+            half_L[k] = full[static_cast<std::size_t>(k)] ? Real(0.5) * L[k] : std::numeric_limits<Real>::infinity();
+        }
+        for (std::size_t j = first; j < last; ++j) {
+            Real g2 = 0;  // squared distance from the image to the box
+            for (int k = 0; k < Dim; ++k) {
+                Real dk = (centre[k] - grid.sorted_x(k)[j]) - shift[static_cast<std::size_t>(k)];
+                dk = dk > half_L[k] ? dk - L[k] : (dk < -half_L[k] ? dk + L[k] : dk);
+                const Real gap = std::max(Real(0), std::abs(dk) - half[k]);
+                g2 += gap * gap;
+            }
+            const index_t b = grid.index_of(j);
+            c.index[n] = b;
+            c.m[n] = ps.m[b];
+            for (int k = 0; k < Dim; ++k) {
+                const auto kk = static_cast<std::size_t>(k);
+                c.x[kk][n] = grid.sorted_x(k)[j];
+                c.shift[kk][n] = shift[kk];
+                c.v[kk][n] = ps.v(b, k);
+            }
+            n += g2 < rr ? 1 : 0;
+        }
+        c.count = n;
+    });
+}
 }  // namespace detail
 
 /// Solve for h_a and rho_a of every free particle (Price 2012, section 2.2.2):
@@ -50,14 +135,27 @@ std::string h_failure_message(index_t a, const Vec<Dim, Real>& xa, int iteration
 ///   (dv^i/dx^j)_a = -1/(Omega_a rho_a) sum_b m_b v^i_ab F_ab(h_a) rhat^j,
 /// giving div v and tr(S S^T) of its traceless symmetric part.  Fixed (boundary) particles keep h, rho and Omega
 /// unless `solve_fixed` (done once at set-up, so that they are in equilibrium with the free particles beside them).
+///
+/// `grid` is a neighbours::Tree (its leaves are the groups) or a neighbours::CellGrid (its cells are).
+/// Work is done per group: the candidates of all the group's particles (within 1.1 R h_max of its
+/// bounding box) are collected once into contiguous arrays, then each particle iterates on its own over them,
+/// so a converged particle costs nothing more.  The sums are vectorised loops with the h-dependent factors taken
+/// out, W = sigma/h^d f(q) and dW/dh = -sigma/h^(d+1) (d f + q f'); the self term is candidate r = 0.  A particle
+/// whose kernel outgrows the cell's candidates collects its own (within 1.25 R h).  Each particle's sums run in
+/// the fixed candidate order, so the results do not depend on the number of threads.
+/// If `gather` is given it receives the gather list |r_ab| < R h_a at the converged h (in candidate order; fixed
+/// particles not re-solved use their h), so that no second grid query is needed; `assembler`, if given, records the
+/// same list in its per-thread buffers (kept between calls), where it can be read as a list without copying.
 /// Throws PhysicsError naming the particle, its neighbour count and h history if it does not converge.
-template <class K, int Dim, int VDim, class Real>
+template <class K, class Search, int Dim, int VDim, class Real>
 DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, Real>& ps,
-                             const neighbours::CellGrid<Dim, Real>& grid, Real hfact, Real tol, int max_iter,
-                             bool solve_fixed = false) {
+                             const Search& grid, std::type_identity_t<Real> hfact, std::type_identity_t<Real> tol, int max_iter,
+                             bool solve_fixed = false, neighbours::CsrList* gather = nullptr,
+                             neighbours::CsrAssembler* assembler = nullptr) {
     constexpr Real R = Real(K::support);
+    constexpr Real sigma = Real(K::template sigma<Dim>);
+    const Real f0 = K::template f<Dim>(Real(0));
     const index_t n = ps.size();
-    const Real sigma0 = Real(K::template sigma<Dim>) * K::template f<Dim>(Real(0));
     Real half_box = std::numeric_limits<Real>::max();
     for (int k = 0; k < Dim; ++k)
         if (box.periodic[k]) half_box = std::min(half_box, Real(0.5) * box.length(k));
@@ -66,116 +164,222 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
     index_t first_fail = n;
     std::string fail_message;
     index_t max_it = 0, tot_it = 0, nsum = 0;
+    neighbours::CsrAssembler local_assembler;
+    neighbours::CsrAssembler& assemble = assembler ? *assembler : local_assembler;
+    const bool lists = gather || assembler;  // record the gather list
+    if (lists) assemble.reset(n);
+    const index_t ncells = grid.cell_count();
 
 #pragma omp parallel reduction(max : max_it) reduction(+ : tot_it, nsum)
     {
-        std::vector<index_t> nb;
-        std::vector<Real> r2;
-#pragma omp for schedule(dynamic, 64)
-        for (index_t a = 0; a < n; ++a) {
-            const Vec<Dim, Real> xa = ps.pos(a);
-            const Real m_a = ps.m[a];
-            if (ps.is_fixed(a) && !solve_fixed) {  // frozen: h, rho and Omega as solved at set-up
-                ps.divv[a] = 0;
-                ps.shear2[a] = 0;
-                ps.w_self[a] = m_a * sigma0 / kernel::detail::ipow<Dim>(ps.h[a]);
-                continue;
+        // per OS thread, kept between calls (no allocation in a steady state)
+        thread_local detail::Candidates<Dim, Real> group, own;
+        std::vector<neighbours::list_index_t>* out = lists ? &assemble.thread_buffer() : nullptr;
+#pragma omp for schedule(dynamic, 4)
+        for (index_t cell = 0; cell < ncells; ++cell) {
+            const std::size_t first = grid.cell_begin(cell), last = grid.cell_end(cell);
+            if (first == last) continue;
+            Vec<Dim, Real> lo = Vec<Dim, Real>::Constant(std::numeric_limits<Real>::max()), hi = -lo;
+            Real hmax = 0;
+            for (std::size_t j = first; j < last; ++j) {
+                const index_t a = grid.index_of(j);
+                lo = lo.cwiseMin(ps.pos(a));
+                hi = hi.cwiseMax(ps.pos(a));
+                hmax = std::max(hmax, ps.h[a]);
             }
-            Real list_radius = 0;
-            auto refill = [&](Real radius) {
-                nb.clear();
-                r2.clear();
-                const Real rr = radius * radius;
-                grid.for_each_candidate(xa, radius, [&](index_t b) {
-                    if (b == a) return;
-                    Vec<Dim, Real> d = xa - ps.pos(b);
-                    box.minimum_image(d);
-                    const Real s = d.squaredNorm();
-                    if (s < rr) { nb.push_back(b); r2.push_back(s); }
-                });
-                list_radius = radius;
-            };
+            detail::collect_candidates(grid, box, ps, lo, hi, std::min(Real(1.1) * R * hmax, half_box), group);
 
-            Real h = ps.h[a];
-            Real h_lo = 0, h_hi = std::numeric_limits<Real>::infinity();
-            std::array<Real, 8> history{};
-            bool converged = false;
-            Real rho_h = 0, dsum = 0;
-            int it = 0;
-            for (; it < max_iter; ++it) {
-                history[static_cast<std::size_t>(it % 8)] = h;
-                if (R * h > half_box) break;  // reported below: kernel larger than half the periodic box
-                if (R * h > list_radius) refill(std::min(Real(1.25) * R * h, half_box));
-                Real sum = m_a * sigma0 / kernel::detail::ipow<Dim>(h);
-                dsum = m_a * kernel::dw_dh<K, Dim>(Real(0), h);
-                for (std::size_t j = 0; j < nb.size(); ++j) {
-                    const Real r = std::sqrt(r2[j]);
-                    const Real m_b = ps.m[nb[j]];
-                    sum += m_b * kernel::w<K, Dim>(r, h);
-                    dsum += m_b * kernel::dw_dh<K, Dim>(r, h);
+            for (std::size_t slot = first; slot < last; ++slot) {
+                const index_t a = grid.index_of(slot);
+                const Vec<Dim, Real> xa = ps.pos(a);
+                const Real m_a = ps.m[a];
+                detail::Candidates<Dim, Real>* c = &group;
+                auto ensure = [&](Real reach) {  // candidates that hold every particle within reach of x_a
+                    if (!c->covers(xa, reach)) {
+                        detail::collect_candidates(grid, box, ps, xa, xa, std::min(Real(1.25) * reach, half_box), own);
+                        c = &own;
+                    }
+                };
+                auto emit = [&](Real h) {  // the gather list at h (r2 of the candidates computed at this h)
+                    if (!lists) return;
+                    const std::size_t begin = out->size(), nc = c->size();
+                    const Real rr = R * h * R * h;
+                    out->resize(begin + nc);  // capacity is kept between calls
+                    neighbours::list_index_t* o = out->data() + begin;
+                    std::size_t kept = 0;
+                    const Real* r2 = c->r2.data();
+                    const index_t* idx = c->index.data();
+                    for (std::size_t j = 0; j < nc; ++j) {  // branch-free compaction: write always, keep if inside
+                        o[kept] = static_cast<neighbours::list_index_t>(idx[j]);
+                        kept += (r2[j] < rr) & (idx[j] != a) ? 1 : 0;
+                    }
+                    out->resize(begin + kept);
+                    assemble.record(a, begin, kept);
+                };
+                auto squared_distances = [&] {
+                    const std::size_t nc = c->size();
+                    Real* r2 = c->r2.data();
+                    std::fill(r2, r2 + nc, Real(0));
+                    for (int k = 0; k < Dim; ++k) {  // one unit-stride loop per direction
+                        const Real* xb = c->x[static_cast<std::size_t>(k)].data();
+                        const Real* sb = c->shift[static_cast<std::size_t>(k)].data();
+                        Real* d = c->d[static_cast<std::size_t>(k)].data();
+                        const Real xk = xa[k], L = box.length(k), halfL = Real(0.5) * L;
+                        if (c->image[static_cast<std::size_t>(k)]) {
+#pragma omp simd
+                            for (std::size_t j = 0; j < nc; ++j) {
+                                Real dk = (xk - xb[j]) - sb[j];
+                                dk = dk > halfL ? dk - L : (dk < -halfL ? dk + L : dk);
+                                d[j] = dk;
+                                r2[j] += dk * dk;
+                            }
+                        } else {
+#pragma omp simd
+                            for (std::size_t j = 0; j < nc; ++j) {
+                                const Real dk = (xk - xb[j]) - sb[j];
+                                d[j] = dk;
+                                r2[j] += dk * dk;
+                            }
+                        }
+                    }
+                };
+                if (ps.is_fixed(a) && !solve_fixed) {  // frozen: h, rho and Omega as solved at set-up
+                    ps.divv[a] = 0;
+                    ps.shear2[a] = 0;
+                    ps.w_self[a] = m_a * sigma * f0 / kernel::detail::ipow<Dim>(ps.h[a]);
+                    if (lists) {
+                        ensure(R * ps.h[a]);
+                        squared_distances();
+                        emit(ps.h[a]);
+                    }
+                    continue;
                 }
-                rho_h = m_a * kernel::detail::ipow<Dim>(Real(hfact) / h);
-                const Real f = sum - rho_h;
-                const Real df = dsum + Real(Dim) * rho_h / h;
-                if (f < 0) h_lo = std::max(h_lo, h); else h_hi = std::min(h_hi, h);
-                Real h_new = df > 0 ? h - f / df : Real(-1);
-                if (df > 0 && std::abs(h_new - h) < Real(tol) * h) {  // converged (checked before the bracket,
-                    h = h_new;                                         // which h itself may sit on)
-                    converged = true;
-                    ++it;
-                    break;
+
+                // One pass over the candidates at h: the density sum, its h-derivative (grad-h term), the neighbour
+                // count and the velocity-gradient sums, so that the pass at which h converges also gives Omega and
+                // grad v (no extra pass).  Self included as the candidate at r = 0.
+                struct Sums {
+                    Real fsum = 0, gsum = 0, count = 0;  // sum m_b f(q), sum m_b (d f + q f'), neighbours
+                    Real g[3][3] = {};                   // sum m_b f'(q)/r (v_a - v_b)^i r_ab^k
+                };
+                const Vec<VDim, Real> va = ps.vel(a);
+                auto evaluate = [&](Real h_eval) {
+                    Sums out_sums;
+                    const std::size_t nc = c->size();
+                    const Real hinv = Real(1) / h_eval;
+                    const std::size_t nd = static_cast<std::size_t>(Dim);
+                    const Real* r2 = c->r2.data();
+                    const Real* mb = c->m.data();
+                    // unused directions read direction 0 with a zero weight (no branch in the loop)
+                    const Real* d0 = c->d[0].data();
+                    const Real* d1 = c->d[std::min<std::size_t>(1, nd - 1)].data();
+                    const Real* d2 = c->d[std::min<std::size_t>(2, nd - 1)].data();
+                    const Real* v0 = c->v[0].data();
+                    const Real* v1 = c->v[std::min<std::size_t>(1, nd - 1)].data();
+                    const Real* v2 = c->v[std::min<std::size_t>(2, nd - 1)].data();
+                    const Real on1 = Dim > 1 ? Real(1) : Real(0), on2 = Dim > 2 ? Real(1) : Real(0);
+                    const Real va0 = va[0], va1 = va[std::min(1, Dim - 1)], va2 = va[std::min(2, Dim - 1)];
+                    Real fsum = 0, gsum = 0, count = 0;
+                    Real g00 = 0, g01 = 0, g02 = 0, g10 = 0, g11 = 0, g12 = 0, g20 = 0, g21 = 0, g22 = 0;
+#pragma omp simd reduction(+ : fsum, gsum, count, g00, g01, g02, g10, g11, g12, g20, g21, g22)
+                    for (std::size_t j = 0; j < nc; ++j) {
+                        const Real r = std::sqrt(r2[j]);
+                        const Real q = r * hinv;
+                        const Real f = K::template f<Dim>(q), df = K::template df<Dim>(q);
+                        fsum += mb[j] * f;
+                        gsum += mb[j] * (Real(Dim) * f + q * df);
+                        count += (q < R && r > 0) ? Real(1) : Real(0);
+                        const Real w = r > 0 ? mb[j] * df / r : Real(0);  // m_b F_ab / r without sigma/h^(d+1)
+                        const Real x0 = d0[j], x1 = on1 * d1[j], x2 = on2 * d2[j];
+                        const Real u0 = w * (va0 - v0[j]), u1 = on1 * w * (va1 - v1[j]), u2 = on2 * w * (va2 - v2[j]);
+                        g00 += u0 * x0; g01 += u0 * x1; g02 += u0 * x2;
+                        g10 += u1 * x0; g11 += u1 * x1; g12 += u1 * x2;
+                        g20 += u2 * x0; g21 += u2 * x1; g22 += u2 * x2;
+                    }
+                    out_sums.fsum = fsum;
+                    out_sums.gsum = gsum;
+                    out_sums.count = count;
+                    const Real gv[3][3] = {{g00, g01, g02}, {g10, g11, g12}, {g20, g21, g22}};
+                    for (int i = 0; i < 3; ++i)
+                        for (int k = 0; k < 3; ++k) out_sums.g[i][k] = gv[i][k];
+                    return out_sums;
+                };
+
+                Real h = ps.h[a];
+                Real h_lo = 0, h_hi = std::numeric_limits<Real>::infinity();
+                std::array<Real, 8> history{};
+                bool converged = false;
+                int it = 0;
+                Sums last;          // the sums of the last pass,
+                Real h_eval = h;    // at this h
+                for (; it < max_iter; ++it) {
+                    history[static_cast<std::size_t>(it % 8)] = h;
+                    if (R * h > half_box) break;  // reported below: kernel larger than half the periodic box
+                    if (!c->covers(xa, R * h)) { ensure(R * h); squared_distances(); }
+                    else if (it == 0) squared_distances();
+                    const Real hinv = Real(1) / h;
+                    last = evaluate(h);
+                    h_eval = h;
+                    const Real norm = sigma * kernel::detail::ipow<Dim>(hinv);
+                    const Real sum = norm * last.fsum;
+                    const Real dsum = -norm * hinv * last.gsum;
+                    const Real rho_h = m_a * kernel::detail::ipow<Dim>(Real(hfact) * hinv);
+                    const Real f = sum - rho_h;
+                    const Real df = dsum + Real(Dim) * rho_h * hinv;
+                    if (f < 0) h_lo = std::max(h_lo, h); else h_hi = std::min(h_hi, h);
+                    Real h_new = df > 0 ? h - f / df : Real(-1);
+                    if (df > 0 && std::abs(h_new - h) < Real(tol) * h) {  // converged (checked before the bracket,
+                        h = h_new;                                         // which h itself may sit on)
+                        converged = true;
+                        ++it;
+                        break;
+                    }
+                    if (!(h_new > h_lo && h_new < h_hi)) {  // Newton left the bracket: bisect or expand
+                        if (std::isfinite(h_hi) && h_lo > 0) h_new = Real(0.5) * (h_lo + h_hi);
+                        else h_new = f < 0 ? Real(1.5) * h : Real(0.7) * h;
+                    }
+                    const bool done = std::abs(h_new - h) < Real(tol) * h;
+                    h = h_new;
+                    if (done) { converged = true; ++it; break; }
                 }
-                if (!(h_new > h_lo && h_new < h_hi)) {  // Newton left the bracket: bisect or expand
-                    if (std::isfinite(h_hi) && h_lo > 0) h_new = Real(0.5) * (h_lo + h_hi);
-                    else h_new = f < 0 ? Real(1.5) * h : Real(0.7) * h;
-                }
-                const bool done = std::abs(h_new - h) < Real(tol) * h;
-                h = h_new;
-                if (done) { converged = true; ++it; break; }
-            }
-            max_it = std::max<index_t>(max_it, it);
-            tot_it += it;
-            if (!converged || !std::isfinite(h) || !(h > 0)) {
-                const std::string msg = detail::h_failure_message(a, xa, it, R * h > half_box, nb.size(), m_a, history);
+                max_it = std::max<index_t>(max_it, it);
+                tot_it += it;
+                if (!converged || !std::isfinite(h) || !(h > 0)) {
+                    const std::string msg = detail::h_failure_message(a, xa, it, R * h > half_box, c->size(), m_a, history);
 #pragma omp critical(spmhd_density_error)
-                if (a < first_fail) { first_fail = a; fail_message = msg; }
-                continue;
+                    if (a < first_fail) { first_fail = a; fail_message = msg; }
+                    if (lists) assemble.record(a, out->size(), 0);
+                    continue;
+                }
+                // h = the converged root (h-rho consistent: rho = rho_h(h)); Omega and grad v from the last pass, at
+                // h_eval, within the tolerance of h (Price 2012, eqs. 29 and 41)
+                if (!c->covers(xa, R * h)) { ensure(R * h); squared_distances(); }  // for the gather list at h
+                const Real rho = m_a * kernel::detail::ipow<Dim>(Real(hfact) / h);
+                const Real hinv_e = Real(1) / h_eval;
+                const Real rho_e = m_a * kernel::detail::ipow<Dim>(Real(hfact) * hinv_e);
+                nsum += static_cast<index_t>(last.count);
+                const Real norm = sigma * kernel::detail::ipow<Dim>(hinv_e);
+                const Real dsum_h = -norm * hinv_e * last.gsum;
+                const Real omega = Real(1) + h_eval / (Real(Dim) * rho_e) * dsum_h;
+                Mat<Dim, Dim, Real> gradv;  // -1/(Omega rho) sum_b m_b v_ab (x) grad W
+                const Real scale = -norm * hinv_e / (omega * rho_e);
+                for (int i = 0; i < Dim; ++i)
+                    for (int k = 0; k < Dim; ++k) gradv(i, k) = scale * last.g[i][k];
+                ps.h[a] = h;
+                ps.rho[a] = rho;
+                ps.omega[a] = omega;
+                ps.w_self[a] = m_a * sigma * f0 / kernel::detail::ipow<Dim>(h);
+                const Real divv = gradv.trace();
+                const Mat<Dim, Dim, Real> S = Real(0.5) * (gradv + gradv.transpose()) -
+                                              (divv / Real(Dim)) * Mat<Dim, Dim, Real>::Identity();
+                ps.divv[a] = divv;
+                ps.shear2[a] = (S.array() * S.array()).sum();
+                emit(h);
             }
-            // final sums at the converged h
-            if (R * h > list_radius) refill(std::min(Real(1.25) * R * h, half_box));
-            const Real rho = m_a * kernel::detail::ipow<Dim>(Real(hfact) / h);
-            Real dsum_h = m_a * kernel::dw_dh<K, Dim>(Real(0), h);
-            Mat<Dim, Dim, Real> gradv = Mat<Dim, Dim, Real>::Zero();
-            const Vec<VDim, Real> va = ps.vel(a);
-            index_t count = 0;
-            for (std::size_t j = 0; j < nb.size(); ++j) {
-                const index_t b = nb[j];
-                const Real r = std::sqrt(r2[j]);
-                if (!(r < R * h)) continue;
-                ++count;
-                const Real m_b = ps.m[b];
-                dsum_h += m_b * kernel::dw_dh<K, Dim>(r, h);
-                Vec<Dim, Real> d = xa - ps.pos(b);
-                box.minimum_image(d);
-                const Real F = kernel::dw_dr<K, Dim>(r, h);
-                const Vec<Dim, Real> v_ab = (va - ps.vel(b)).template head<Dim>();
-                gradv.noalias() += (m_b * F / r) * v_ab * d.transpose();  // sum m_b v_ab (x) grad W
-            }
-            nsum += count;
-            const Real omega = Real(1) + h / (Real(Dim) * rho) * dsum_h;
-            gradv *= Real(-1) / (omega * rho);
-            ps.h[a] = h;
-            ps.rho[a] = rho;
-            ps.omega[a] = omega;
-            ps.w_self[a] = m_a * sigma0 / kernel::detail::ipow<Dim>(h);
-            const Real divv = gradv.trace();
-            const Mat<Dim, Dim, Real> S = Real(0.5) * (gradv + gradv.transpose()) -
-                                          (divv / Real(Dim)) * Mat<Dim, Dim, Real>::Identity();
-            ps.divv[a] = divv;
-            ps.shear2[a] = (S.array() * S.array()).sum();
         }
     }
     if (first_fail < n) throw PhysicsError("spmhd::compute_density: " + fail_message);
+    if (gather) assemble.finish(*gather);
     stats.max_iterations = max_it;
     stats.total_iterations = tot_it;
     stats.neighbour_sum = nsum;

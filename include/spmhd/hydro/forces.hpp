@@ -3,6 +3,7 @@
 #pragma once
 
 #include "spmhd/core/box.hpp"
+#include "spmhd/core/compiler.hpp"
 #include "spmhd/core/particles.hpp"
 #include "spmhd/dissipation/concepts.hpp"
 #include "spmhd/divb/policies.hpp"
@@ -12,9 +13,12 @@
 #include "spmhd/nonideal/terms.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 #include <tuple>
 #include <type_traits>
+#include <vector>
 
 namespace spmhd::hydro {
 
@@ -30,6 +34,21 @@ template <class Real>
 Real fast_speed(Real cs2, Real vA2, Real Bn2_over_rho) noexcept {
     const Real s = cs2 + vA2;
     return std::sqrt(Real(0.5) * (s + std::sqrt(std::max(Real(0), s * s - Real(4) * cs2 * Bn2_over_rho))));
+}
+/// sum_j c[j], j < n, as a vectorised reduction (lane-wise partial sums in a fixed order: deterministic for a given n).
+template <class Real>
+Real column_sum(const Real* c, std::size_t n) noexcept {
+    Real s = 0;
+#pragma omp simd reduction(+ : s)
+    for (std::size_t j = 0; j < n; ++j) s += c[j];
+    return s;
+}
+/// max(0, max_j c[j]), j < n.
+template <class Real>
+Real column_max(const Real* c, std::size_t n) noexcept {
+    Real m = 0;
+    for (std::size_t j = 0; j < n; ++j) m = c[j] > m ? c[j] : m;
+    return m;
 }
 }  // namespace detail
 
@@ -56,8 +75,19 @@ ForceStats compute_forces(const Phys& phys, const Box<Dim, Real>& box, ParticleD
     constexpr bool evolve_u = Phys::eos_type::evolves_energy;
     const index_t n = ps.size();
     std::size_t npairs = 0;
+    Real L[Dim], half_L[Dim];  // the minimum image as selects (Box::minimum_image_component without its branch)
+    for (int k = 0; k < Dim; ++k) {
+        L[k] = box.length(k);
+        half_L[k] = box.periodic[k] ? Real(0.5) * box.length(k) : std::numeric_limits<Real>::infinity();
+    }
 
-#pragma omp parallel for schedule(dynamic, 64) reduction(+ : npairs)
+    // scratch columns of the pair loop (see below)
+    constexpr std::size_t c_dv = 0, c_du = 3, c_switch = 4, c_vsig = 5, c_inside = 6, c_dB = 7, c_divB = 10, c_gp0 = 11,
+                          c_gB = 14, columns = 23;
+#pragma omp parallel reduction(+ : npairs)
+    {
+    std::vector<Real> scratch;
+#pragma omp for schedule(dynamic, 64)
     for (index_t a = 0; a < n; ++a) {
         if (ps.is_fixed(a)) {
             ps.a.row(a).setZero();
@@ -85,6 +115,9 @@ ForceStats compute_forces(const Phys& phys, const Box<Dim, Real>& box, ParticleD
         if constexpr (clean == divb::Kind::dedner || clean == divb::Kind::constrained || varspeed)
             psi_a = varspeed ? ps.ch[a] * ps.psi[a] : ps.psi[a];
         [[maybe_unused]] Mat<VDim, Dim, Real> gradB_sum = Mat<VDim, Dim, Real>::Zero();
+        [[maybe_unused]] Vec<3, Real> Da = Vec<3, Real>::Zero();
+        if constexpr (Phys::nonideal_in_force_loop)
+            for (int k = 0; k < VDim; ++k) Da[k] = ps.D(a, k);
         if constexpr (Phys::magnetic) {
             p.B_a = ps.mag(a);
             p.alphaB_a = ps.alphaB[a];
@@ -96,68 +129,124 @@ ForceStats compute_forces(const Phys& phys, const Box<Dim, Real>& box, ParticleD
             p.alphaB_a = p.alphaB_b = 0;
         }
         const Real inv_OmRho2_a = Real(1) / (p.Omega_a * p.rho_a * p.rho_a);
-        for (const index_t* it = list.begin(a); it != list.end(a); ++it) {
-            const index_t b = *it;
-            Vec<Dim, Real> d = xa - ps.pos(b);
-            box.minimum_image(d);
-            const Real r = d.norm();
-            p.b = b;
-            p.h_b = ps.h[b];
-            if (!(r < Rha || r < R * p.h_b) || !(r > 0)) continue;
-            p.r = r;
-            p.rhat = d / r;
-            p.v_ab = va - ps.vel(b);
-            p.vdotr = p.v_ab.template head<Dim>().dot(p.rhat);
-            p.Fa = kernel::dw_dr<K, Dim>(r, p.h_a);
-            p.Fb = kernel::dw_dr<K, Dim>(r, p.h_b);
-            p.Wa = kernel::w<K, Dim>(r, p.h_a);
-            p.m_b = ps.m[b];
-            p.rho_b = ps.rho[b]; p.Omega_b = ps.omega[b]; p.P_b = ps.P[b]; p.cs_b = ps.cs[b];
-            p.u_b = ps.u[b]; p.alpha_b = ps.alpha[b]; p.divv_b = ps.divv[b];
-            ++npairs;
+        // The pair loop writes each pair's contributions to columns of a per-thread scratch array and the sums are
+        // taken afterwards, column by column in the list's fixed order: the loop itself has no reductions, no
+        // branches (every pair term is branch-free or if-converted) and no aggregates that escape, so the compiler
+        // vectorises it (gathering the neighbour fields by index).  Pairs beyond both kernels (q >= R) and
+        // coincident particles contribute exactly zero through F = 0 and 1/r := 0; `inside` masks v_sig and the count.
+        const auto* nb = list.begin(a);
+        const std::size_t count = list.count(a);
+        const std::size_t stride = (count + 7) / 8 * 8;
+        if (scratch.size() < columns * stride) scratch.resize(columns * stride);
+        Real* col[columns];
+        for (std::size_t c = 0; c < columns; ++c) col[c] = scratch.data() + c * stride;
+        SPMHD_IVDEP
+        for (std::size_t j = 0; j < count; ++j) {
+            const index_t b = nb[j];
+            // a's fields per lane, element by element (an aggregate copy of the Eigen members would block the
+            // vectoriser's scalar replacement)
+            Pair<Dim, VDim, Real> q;
+            q.a = p.a; q.h_a = p.h_a; q.rho_a = p.rho_a; q.Omega_a = p.Omega_a; q.P_a = p.P_a; q.cs_a = p.cs_a;
+            q.u_a = p.u_a; q.alpha_a = p.alpha_a; q.alphaB_a = p.alphaB_a; q.alphaB_b = 0;
+            for (int k = 0; k < VDim; ++k) { q.B_a[k] = p.B_a[k]; q.B_b[k] = 0; }
+            Rates<VDim, Real> rj;
+            for (int k = 0; k < VDim; ++k) { rj.dv[k] = 0; rj.dBevol[k] = 0; }
+            rj.du = 0; rj.vsig = 0; rj.switch_sum = 0;
+            Vec<Dim, Real> d;
+            for (int k = 0; k < Dim; ++k) {
+                const Real dk = xa[k] - ps.x(b, k);  // half_L = infinity in an open direction
+                d[k] = dk > half_L[k] ? dk - L[k] : (dk < -half_L[k] ? dk + L[k] : dk);
+            }
+            const Real r = std::sqrt(d.squaredNorm());
+            q.b = b;
+            q.h_b = ps.h[b];
+            const bool inside = ((r < Rha) | (r < R * q.h_b)) & (r > 0);
+            const Real rinv = r > 0 ? Real(1) / r : Real(0);
+            q.r = r;
+            q.rhat = d * rinv;
+            for (int k = 0; k < VDim; ++k) q.v_ab[k] = va[k] - ps.v(b, k);
+            q.vdotr = q.v_ab.template head<Dim>().dot(q.rhat);
+            q.Fa = kernel::dw_dr<K, Dim>(r, q.h_a);
+            q.Fb = kernel::dw_dr<K, Dim>(r, q.h_b);
+            q.Wa = kernel::w<K, Dim>(r, q.h_a);
+            q.m_b = ps.m[b];
+            q.rho_b = ps.rho[b]; q.Omega_b = ps.omega[b]; q.P_b = ps.P[b]; q.cs_b = ps.cs[b];
+            q.u_b = ps.u[b]; q.alpha_b = ps.alpha[b]; q.divv_b = ps.divv[b];
+            col[c_inside][j] = inside ? Real(1) : Real(0);
 
-            [[maybe_unused]] const Real Pb_term = p.P_b / (p.Omega_b * p.rho_b * p.rho_b);
+            [[maybe_unused]] const Real Pb_term = q.P_b / (q.Omega_b * q.rho_b * q.rho_b);
             if constexpr (Phys::magnetic) {
-                p.B_b = ps.mag(b);
-                p.alphaB_b = ps.alphaB[b];
-                const Real inv_OmRho2_b = Real(1) / (p.Omega_b * p.rho_b * p.rho_b);
-                const Real Ban = p.B_a.template head<Dim>().dot(p.rhat), Bbn = p.B_b.template head<Dim>().dot(p.rhat);
-                const Real Bb2 = p.B_b.squaredNorm();
-                p.cf_a = detail::fast_speed(p.cs_a * p.cs_a, Ba2 / p.rho_a, Ban * Ban / p.rho_a);
-                p.cf_b = detail::fast_speed(p.cs_b * p.cs_b, Bb2 / p.rho_b, Bbn * Bbn / p.rho_b);
-                const Real fa = p.Fa * inv_OmRho2_a, fb = p.Fb * inv_OmRho2_b;
+                for (int k = 0; k < VDim; ++k) q.B_b[k] = ps.B(b, k);
+                q.alphaB_b = ps.alphaB[b];
+                const Real inv_OmRho2_b = Real(1) / (q.Omega_b * q.rho_b * q.rho_b);
+                const Real Ban = q.B_a.template head<Dim>().dot(q.rhat), Bbn = q.B_b.template head<Dim>().dot(q.rhat);
+                const Real Bb2 = q.B_b.squaredNorm();
+                q.cf_a = detail::fast_speed(q.cs_a * q.cs_a, Ba2 / q.rho_a, Ban * Ban / q.rho_a);
+                q.cf_b = detail::fast_speed(q.cs_b * q.cs_b, Bb2 / q.rho_b, Bbn * Bbn / q.rho_b);
+                const Real fa = q.Fa * inv_OmRho2_a, fb = q.Fb * inv_OmRho2_b;
                 // Maxwell stress S.rhat = -(P + B^2/2) rhat + B (B.rhat)
-                rates.dv.template head<Dim>() -= p.m_b * ((p.P_a + Real(0.5) * Ba2) * fa + (p.P_b + Real(0.5) * Bb2) * fb) * p.rhat;
-                rates.dv += p.m_b * (Ban * fa * p.B_a + Bbn * fb * p.B_b);
+                rj.dv.template head<Dim>() -= q.m_b * ((q.P_a + Real(0.5) * Ba2) * fa + (q.P_b + Real(0.5) * Bb2) * fb) * q.rhat;
+                rj.dv += q.m_b * (Ban * fa * q.B_a + Bbn * fb * q.B_b);
                 if constexpr (Phys::borve_correction || clean == divb::Kind::powell)
-                    rates.dv -= p.m_b * (Ban * fa + Bbn * fb) * p.B_a;
-                if constexpr (!Phys::euler_potentials) rates.dBevol -= p.m_b * Ban * fa * p.v_ab;
-                if constexpr (Phys::nonideal_in_force_loop)  // d(B/rho)/dt = -sum_b m_b [ (rhat x D_a) f_a + (rhat x D_b) f_b ]
-                    rates.dBevol += nonideal::induction_pair<Dim>(p.rhat, p.m_b, fa, fb, Vec<3, Real>(ps.D.row(a).transpose().matrix()),
-                                                                  Vec<3, Real>(ps.D.row(b).transpose().matrix()));
+                    rj.dv -= q.m_b * (Ban * fa + Bbn * fb) * q.B_a;
+                if constexpr (!Phys::euler_potentials) rj.dBevol -= q.m_b * Ban * fa * q.v_ab;
+                if constexpr (Phys::nonideal_in_force_loop) {  // d(B/rho)/dt = -sum_b m_b [ (rhat x D_a) f_a + (rhat x D_b) f_b ]
+                    Vec<3, Real> Db;
+                    for (int k = 0; k < 3; ++k) Db[k] = k < VDim ? ps.D(b, k) : Real(0);
+                    rj.dBevol += nonideal::induction_pair<Dim>(q.rhat, q.m_b, fa, fb, Da, Db).template head<VDim>();
+                }
                 if constexpr (clean == divb::Kind::constrained || varspeed) {  // Tricco & Price 2012, eq. 25
                     const Real psi_b = varspeed ? ps.ch[b] * ps.psi[b] : ps.psi[b];
-                    rates.dBevol.template head<Dim>() -= p.m_b * (psi_a * fa + psi_b * fb) * p.rhat;
+                    rj.dBevol.template head<Dim>() -= q.m_b * (psi_a * fa + psi_b * fb) * q.rhat;
                 } else if constexpr (clean == divb::Kind::dedner) {
-                    gradpsi_sum += p.m_b * (psi_a - ps.psi[b]) * p.Fa * p.rhat;
+                    const Vec<Dim, Real> g = q.m_b * (psi_a - ps.psi[b]) * q.Fa * q.rhat;
+                    col[c_gp0][j] = g[0];
+                    if constexpr (Dim > 1) col[c_gp0 + 1][j] = g[std::min(1, Dim - 1)];
+                    if constexpr (Dim > 2) col[c_gp0 + 2][j] = g[std::min(2, Dim - 1)];
                 }
-                const Vec<VDim, Real> B_ab = p.B_a - p.B_b;
-                divB_sum += p.m_b * (B_ab.template head<Dim>().dot(p.rhat)) * p.Fa;
-                gradB_sum.noalias() += (p.m_b * p.Fa) * B_ab * p.rhat.transpose();
+                const Vec<VDim, Real> B_ab = q.B_a - q.B_b;
+                col[c_divB][j] = q.m_b * (B_ab.template head<Dim>().dot(q.rhat)) * q.Fa;
+                const Real wB = q.m_b * q.Fa;  // the outer product m_b F_a B_ab rhat^T, element by element
+                const Real rh[3] = {q.rhat[0], Dim > 1 ? q.rhat[std::min(1, Dim - 1)] : Real(0),
+                                    Dim > 2 ? q.rhat[std::min(2, Dim - 1)] : Real(0)};
+                const Real Bd[3] = {B_ab[0], VDim > 1 ? B_ab[std::min(1, VDim - 1)] : Real(0),
+                                    VDim > 2 ? B_ab[std::min(2, VDim - 1)] : Real(0)};
+                for (int i = 0; i < VDim; ++i)
+                    for (int k = 0; k < Dim; ++k) col[c_gB + static_cast<std::size_t>(3 * i + k)][j] = wB * Bd[i] * rh[k];
             } else {
-                p.cf_a = p.cs_a;
-                p.cf_b = p.cs_b;
-                rates.dv.template head<Dim>() -= p.m_b * (Pa_term * p.Fa + Pb_term * p.Fb) * p.rhat;
+                q.cf_a = q.cs_a;
+                q.cf_b = q.cs_b;
+                rj.dv.template head<Dim>() -= q.m_b * (Pa_term * q.Fa + Pb_term * q.Fb) * q.rhat;
             }
-            rates.du += Pa_term * p.m_b * p.vdotr * p.Fa;
-            rates.vsig = std::max(rates.vsig, std::max(p.cf_a, p.cf_b) + Real(2) * std::max(Real(0), -p.vdotr));
+            rj.du += Pa_term * q.m_b * q.vdotr * q.Fa;
+            const Real vs = std::max(q.cf_a, q.cf_b) + Real(2) * std::max(Real(0), -q.vdotr);
+            col[c_vsig][j] = inside ? vs : Real(0);
 
             std::apply([&](const auto&... term) {
                 ([&] {
                     using T = std::remove_cvref_t<decltype(term)>;
-                    if constexpr (std::is_same_v<typename T::category, tag::dissipation>) term.pair(p, rates);
+                    if constexpr (std::is_same_v<typename T::category, tag::dissipation>) term.pair(q, rj);
                 }(), ...);
             }, phys.terms);
+            for (int k = 0; k < VDim; ++k) col[c_dv + static_cast<std::size_t>(k)][j] = rj.dv[k];
+            col[c_du][j] = rj.du;
+            col[c_switch][j] = rj.switch_sum;
+            if constexpr (Phys::magnetic)
+                for (int k = 0; k < VDim; ++k) col[c_dB + static_cast<std::size_t>(k)][j] = rj.dBevol[k];
+        }
+        auto sum = [&](std::size_t c) { return detail::column_sum(col[c], count); };
+        npairs += static_cast<std::size_t>(sum(c_inside));
+        for (int k = 0; k < VDim; ++k) rates.dv[k] = sum(c_dv + static_cast<std::size_t>(k));
+        rates.du = sum(c_du);
+        rates.vsig = std::max(rates.vsig, detail::column_max(col[c_vsig], count));
+        rates.switch_sum = sum(c_switch);
+        if constexpr (Phys::magnetic) {
+            for (int k = 0; k < VDim; ++k) rates.dBevol[k] = sum(c_dB + static_cast<std::size_t>(k));
+            divB_sum = sum(c_divB);
+            if constexpr (clean == divb::Kind::dedner)
+                for (int k = 0; k < Dim; ++k) gradpsi_sum[k] = sum(c_gp0 + static_cast<std::size_t>(k));
+            for (int i = 0; i < VDim; ++i)
+                for (int k = 0; k < Dim; ++k) gradB_sum(i, k) = sum(c_gB + static_cast<std::size_t>(3 * i + k));
         }
         ps.a.row(a) = rates.dv.transpose().array();
         ps.du[a] = evolve_u ? rates.du : Real(0);
@@ -187,6 +276,7 @@ ForceStats compute_forces(const Phys& phys, const Box<Dim, Real>& box, ParticleD
             }
         }
     }
+    }  // omp parallel
     return ForceStats{npairs};
 }
 

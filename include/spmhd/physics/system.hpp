@@ -12,7 +12,9 @@
 #include "spmhd/hydro/forces.hpp"
 #include "spmhd/neighbours/cell_grid.hpp"
 #include "spmhd/neighbours/neighbour_list.hpp"
+#include "spmhd/neighbours/tree.hpp"
 #include "spmhd/nonideal/terms.hpp"
+#include "spmhd/physics/phase_times.hpp"
 
 #include <algorithm>
 #include <Eigen/Geometry>
@@ -28,7 +30,7 @@ namespace spmhd {
 /// A particle system evolved by a Physics composition (e.g. Hydro<...>).  The stepper drives it through
 ///   compute_rates()  density, h and Omega, EOS, then the force loop, then the timestep;
 ///   kick(dt)         v += dt a, u += dt du        (free particles only);
-///   drift(dt)        x += dt v, wrapped into periodic directions (boundary particles included);
+///   drift(dt)        x += dt v, wrapped into periodic directions (boundary particles included), h predicted;
 ///   end_step(dt)     switch updates, t += dt.
 /// Boundary particles (`fixed`) keep their initial v, u and B; their h, rho and Omega are solved once at set-up with the
 /// same summation as their free neighbours and then frozen; they move rigidly with their velocity and act only as
@@ -84,16 +86,24 @@ public:
     real_type timestep() const noexcept { return dt_; }
     const hydro::DensityStats& density_stats() const noexcept { return dstats_; }
     const hydro::ForceStats& force_stats() const noexcept { return fstats_; }
+    /// Wall-clock time per phase since construction or the last reset_phase_times().
+    const PhaseTimes& phase_times() const noexcept { return times_; }
+    void reset_phase_times() noexcept { times_ = PhaseTimes{}; }
 
     /// Density (h-rho iteration) and equation of state; B = rho (B/rho) in MHD.
     void compute_density(bool solve_fixed = false) {
         using K = typename Phys::kernel_type;
-        const real_type R = real_type(K::support);
         const index_t n = ps_.size();
-        // grid cells sized to half the typical list radius (queries reach further for large h)
-        grid_.build(box_, ps_.x, real_type(0.5 * 1.25) * neighbours::typical_cell_size(ps_.h, R));
-        dstats_ = hydro::compute_density<K>(box_, ps_, grid_, real_type(phys_.hfact), real_type(phys_.h_tolerance),
-                                            phys_.max_h_iterations, solve_fixed);
+        {
+            detail::PhaseTimer timer(times_.neighbours);
+            tree_.build(box_, ps_.x);
+        }
+        {
+            detail::PhaseTimer timer(times_.density);
+            dstats_ = hydro::compute_density<K>(box_, ps_, tree_, real_type(phys_.hfact), real_type(phys_.h_tolerance),
+                                                phys_.max_h_iterations, solve_fixed, nullptr, &assembler_);
+        }
+        detail::PhaseTimer timer(times_.update);
         if (solve_fixed)
             for (index_t a = 0; a < n; ++a)
                 if (ps_.is_fixed(a)) ps_.divv[a] = 0, ps_.shear2[a] = 0;
@@ -141,12 +151,13 @@ public:
         return e;
     }
 
-    /// Density and equation of state (compute_density), then the symmetric neighbour list at the current positions.
+    /// Density and equation of state (compute_density), then the symmetric neighbour list at the current positions:
+    /// the density pass's gather list plus the few pairs that only the neighbour's kernel reaches (no second query).
     void compute_density_and_neighbours() {
-        using K = typename Phys::kernel_type;
-        const real_type R = real_type(K::support);
-        compute_density();  // its grid (same positions) serves the list too: the list does not depend on the cell size
-        list_ = neighbours::build(grid_, box_, ps_.x, ps_.h, R, neighbours::symmetric);
+        compute_density();
+        detail::PhaseTimer timer(times_.neighbours);
+        neighbours::symmetric_from_gather(assembler_, box_, ps_.x, ps_.h, real_type(Phys::kernel_type::support), list_,
+                                          list_workspace_);
     }
 
     /// Density, equation of state, forces (and induction), timestep.  With nonideal::SuperTimestepping the force
@@ -155,13 +166,20 @@ public:
     void compute_rates() {
         const index_t n = ps_.size();
         compute_density_and_neighbours();
-        if constexpr (Phys::nonideal) current_density<Phys::force_loop_part>(ps_.J, ps_.D, ps_.eta);
+        if constexpr (Phys::nonideal) {
+            detail::PhaseTimer timer(times_.force);
+            current_density<Phys::force_loop_part>(ps_.J, ps_.D, ps_.eta);
+        }
         if constexpr (Phys::super_timestepping) {  // the parabolic coefficients alone (no J needed) for their limit
             eta_diff_.resize(n);
             for (index_t a = 0; a < n; ++a) eta_diff_[a] = eta_sum<nonideal::Part::parabolic>(local_state(a));
             dt_parabolic_ = nonideal_limit(eta_diff_);
         }
-        fstats_ = hydro::compute_forces(phys_, box_, ps_, list_);
+        {
+            detail::PhaseTimer timer(times_.force);
+            fstats_ = hydro::compute_forces(phys_, box_, ps_, list_);
+        }
+        detail::PhaseTimer timer(times_.update);
         dt_ = std::numeric_limits<real_type>::infinity();
         for (index_t a = 0; a < n; ++a) {
             if (ps_.is_fixed(a)) continue;
@@ -211,7 +229,7 @@ public:
             if (!ps_.is_fixed(a)) {
                 const Vec<dim, real_type> xa = ps_.pos(a);
                 const real_type fa0 = real_type(1) / (ps_.omega[a] * ps_.rho[a] * ps_.rho[a]);
-                for (const index_t* it = list_.begin(a); it != list_.end(a); ++it) {
+                for (const auto* it = list_.begin(a); it != list_.end(a); ++it) {
                     const index_t b = *it;
                     Vec<dim, real_type> d = xa - ps_.pos(b);
                     box_.minimum_image(d);
@@ -232,8 +250,10 @@ public:
     }
 
     void kick(real_type dt) {
+        detail::PhaseTimer timer(times_.update);
         const index_t n = ps_.size();
         constexpr bool evolve_u = Phys::eos_type::evolves_energy;
+#pragma omp parallel for schedule(static)
         for (index_t a = 0; a < n; ++a) {
             if (ps_.is_fixed(a)) continue;
             ps_.v.row(a) += dt * ps_.a.row(a);
@@ -244,13 +264,21 @@ public:
     }
 
     void drift(real_type dt) {
+        detail::PhaseTimer timer(times_.update);
         const index_t n = ps_.size();
-        for (index_t a = 0; a < n; ++a)  // boundary particles too: they move rigidly with their fixed velocity
+#pragma omp parallel for schedule(static)
+        for (index_t a = 0; a < n; ++a) {  // boundary particles too: they move rigidly with their fixed velocity
             for (int k = 0; k < dim; ++k) ps_.x(a, k) = box_.wrap(k, ps_.x(a, k) + dt * ps_.v(a, k));
+            // predict h for the next density pass from d ln h/dt = div v / d (continuity equation), so that the
+            // h-rho iteration usually converges in one Newton step; the factor is bounded, the pass finds the root
+            if (!ps_.is_fixed(a))
+                ps_.h[a] *= std::clamp(std::exp(dt * ps_.divv[a] / real_type(dim)), real_type(0.8), real_type(1.25));
+        }
     }
 
     /// After a step: switch updates, a check of the evolved state, t += dt.
     void end_step(real_type dt) {
+        detail::PhaseTimer timer(times_.update);
         if constexpr (Phys::magnetic && !Phys::euler_potentials) field_from_Bevol();  // corrected, not predicted, B/rho
         for_each_term([&](const auto& t) { if constexpr (requires { t.update(ps_, dt); }) t.update(ps_, dt); });
         check_state();
@@ -274,22 +302,22 @@ public:
 private:
     /// B = rho (B/rho), the physical field from the evolved variable.
     void field_from_Bevol() {
-        for (index_t a = 0; a < ps_.size(); ++a) ps_.B.row(a) = ps_.rho[a] * ps_.Bevol.row(a);
+        const index_t n = ps_.size();
+#pragma omp parallel for schedule(static)
+        for (index_t a = 0; a < n; ++a) ps_.B.row(a) = ps_.rho[a] * ps_.Bevol.row(a);
     }
 
-    /// B = grad alpha_E x grad beta_E from SPH gradients over the symmetric list (2D: beta_E = z, so
+    /// B = grad alpha_E x grad beta_E from SPH gradients over the density pass's gather list (2D: beta_E = z, so
     /// B = (d alpha/dy, -d alpha/dx, 0)); grad A_a = -1/(Omega_a rho_a) sum_b m_b (A_a - A_b) F_ab(h_a) rhat.
     void euler_field() {
         using K = typename Phys::kernel_type;
-        const real_type R = real_type(K::support);
-        grid_.build(box_, ps_.x, real_type(0.5) * neighbours::typical_cell_size(ps_.h, R));
-        const auto gather = neighbours::build(grid_, box_, ps_.x, ps_.h, R, neighbours::gather);
+        const auto& gather = assembler_;  // the density pass's gather list, read in place
         const index_t n = ps_.size();
 #pragma omp parallel for schedule(dynamic, 64)
         for (index_t a = 0; a < n; ++a) {
             Vec<dim, real_type> ga = Vec<dim, real_type>::Zero(), gb = Vec<dim, real_type>::Zero();
             const Vec<dim, real_type> xa = ps_.pos(a);
-            for (const index_t* it = gather.begin(a); it != gather.end(a); ++it) {
+            for (const auto* it = gather.begin(a); it != gather.end(a); ++it) {
                 const index_t b = *it;
                 Vec<dim, real_type> d = xa - ps_.pos(b);
                 box_.minimum_image(d);
@@ -362,7 +390,7 @@ private:
             const Vec<dim, real_type> xa = ps_.pos(a);
             const Vec<3, real_type> Ba = ps_.B.row(a).transpose().matrix();
             Vec<3, real_type> J = Vec<3, real_type>::Zero();
-            for (const index_t* it = list_.begin(a); it != list_.end(a); ++it) {
+            for (const auto* it = list_.begin(a); it != list_.end(a); ++it) {
                 const index_t b = *it;
                 Vec<dim, real_type> d = xa - ps_.pos(b);
                 box_.minimum_image(d);
@@ -422,10 +450,13 @@ private:
     Phys phys_;
     box_type box_;
     particles_type ps_;
-    neighbours::CellGrid<dim, real_type> grid_;
-    neighbours::CsrList list_;
+    neighbours::Tree<dim, real_type> tree_;  ///< Morton-ordered tree of the density pass (its leaves are the groups)
+    neighbours::CsrList list_;    ///< symmetric list of the last compute_density_and_neighbours()
+    neighbours::CsrAssembler assembler_;        ///< the last density pass's gather list |r_ab| < R h_a (its buffers)
+    neighbours::ListWorkspace list_workspace_;  ///< scratch of the symmetric list, kept between steps
     hydro::DensityStats dstats_;
     hydro::ForceStats fstats_;
+    PhaseTimes times_;
     typename particles_type::template Vectors<vdim> J_diff_, D_diff_;  ///< super-timestepping: parabolic J and D
     typename particles_type::Scalars eta_diff_;                        ///< and their eta
     real_type t_ = 0;

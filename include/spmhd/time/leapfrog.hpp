@@ -35,6 +35,7 @@ public:
         sys.kick(dt / 2);  // predicted v*, u* used by compute_rates
         sys.compute_rates();
         const auto n = ps.size();
+#pragma omp parallel for schedule(static)
         for (decltype(ps.size()) a = 0; a < n; ++a) {
             if (ps.is_fixed(a)) continue;
             ps.v.row(a) = v_half_.row(a) + (dt / 2) * ps.a.row(a);

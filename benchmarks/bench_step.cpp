@@ -1,0 +1,53 @@
+// SPDX-License-Identifier: MIT
+// bench_step: one whole kick-drift-kick leapfrog step of the largest stable size (grid, density, list, EOS,
+// forces, time step, switch updates, state check) of the default 3D SPMHD solver (bench::MhdPhys) and of the
+// hydro solver, uniform and at 1000:1 clustering.  The system evolves across iterations.  Also reports the time
+// split by phase (System::phase_times) and the resident memory per particle of the fixture (system, lists, grid,
+// stepper buffers: RSS growth from before the fixture was built, /proc/self/statm).
+#include "common/fixture.hpp"
+
+namespace {
+
+using spmhd::index_t;
+
+using bench::HydroPhys;
+using bench::Layout;
+using bench::MhdPhys;
+
+template <class Phys>
+void BM_step(benchmark::State& state, Layout layout, double flops) {
+    auto& f = bench::fixture<Phys>(static_cast<int>(state.range(0)), layout);
+    f.sys.reset_phase_times();
+    long steps = 0;
+    for (auto _ : state) {
+        f.stepper.step(f.sys);
+        ++steps;
+        benchmark::DoNotOptimize(f.sys.particles().x.data());
+        benchmark::ClobberMemory();
+    }
+    const double n = double(f.sys.particles().size());
+    const double pairs = double(f.sys.force_stats().pairs);
+    bench::set_counters(state, n, pairs, flops + bench::flops_density_pair * double(f.sys.density_stats().neighbour_sum) / pairs);
+    state.counters["h_iterations"] = benchmark::Counter(double(f.sys.density_stats().total_iterations) / n);
+    const auto& t = f.sys.phase_times();
+    const double per = 1e9 / (double(steps) * n);  // ns per particle per step
+    state.counters["ns_neighbours"] = benchmark::Counter(t.neighbours * per);
+    state.counters["ns_density"] = benchmark::Counter(t.density * per);
+    state.counters["ns_force"] = benchmark::Counter(t.force * per);
+    state.counters["ns_update"] = benchmark::Counter(t.update * per);
+    state.counters["bytes_per_particle"] = benchmark::Counter((bench::resident_bytes() - f.rss_before) / n);
+}
+
+void BM_step_mhd(benchmark::State& state) { BM_step<MhdPhys>(state, Layout::uniform, bench::flops_mhd_pair); }
+void BM_step_mhd_clustered(benchmark::State& state) {
+    BM_step<MhdPhys>(state, Layout::clustered, bench::flops_mhd_pair);
+}
+void BM_step_hydro(benchmark::State& state) { BM_step<HydroPhys>(state, Layout::uniform, bench::flops_hydro_pair); }
+
+}  // namespace
+
+BENCHMARK(BM_step_mhd)->Name("step")->Apply(bench::sizes);
+BENCHMARK(BM_step_mhd_clustered)->Name("step_clustered")->Apply(bench::sizes);
+BENCHMARK(BM_step_hydro)->Name("step_hydro")->Apply(bench::sizes);
+
+BENCHMARK_MAIN();

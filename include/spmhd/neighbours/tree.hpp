@@ -1,0 +1,223 @@
+// SPDX-License-Identifier: MIT
+// Tree: particles sorted along a Morton curve into a 2^d-tree (binary tree, quadtree, octree) whose leaves are the
+// groups of the pair loops; neighbour candidates found per leaf by walking the tree.
+#pragma once
+
+#include "spmhd/core/box.hpp"
+#include "spmhd/core/types.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+namespace spmhd::neighbours {
+
+/// A 2^Dim-tree over the particles, rebuilt each step in O(N) (radix sort of Morton keys, then one pass that
+/// splits key ranges): every node holds a contiguous range of slots in Morton order and the bounding box of its
+/// particles; a leaf holds at most `leaf_size` particles (more only where keys coincide at the finest level).
+/// Queries are O(log N + candidates) whatever the density contrast, so clustered distributions cost about what
+/// uniform ones do.  Periodic directions are ghost-free: node distances use the minimum image of the centres, and
+/// the caller takes the minimum image of each separation (for_each_cell reports every periodic direction as
+/// `full`, with shift 0), which is valid while radii stay below half the box.
+/// The interface used by the density pass is the CellGrid's: cell_count/cell_begin/cell_end (here the leaves),
+/// index_of, sorted_x and for_each_cell.
+template <int Dim, class Real = double>
+class Tree {
+public:
+    using Positions = Eigen::Array<Real, Eigen::Dynamic, Dim>;
+    static constexpr int bits = Dim == 1 ? 60 : Dim == 2 ? 30 : 20;  ///< key bits per direction
+
+    void build(const Box<Dim, Real>& box, const Positions& x, std::size_t leaf_size = 16) {
+        const index_t n = x.rows();
+        leaf_size_ = std::max<std::size_t>(leaf_size, 1);
+        for (int k = 0; k < Dim; ++k) {
+            periodic_[static_cast<std::size_t>(k)] = box.periodic[k];
+            length_[static_cast<std::size_t>(k)] = box.length(k);
+            Real lo = box.lo[k], hi = box.hi[k];
+            if (!box.periodic[k] && n > 0) {
+                lo = x.col(k).minCoeff();
+                hi = x.col(k).maxCoeff();
+            }
+            origin_[static_cast<std::size_t>(k)] = lo;
+            const Real span = hi > lo ? hi - lo : Real(1);
+            scale_[static_cast<std::size_t>(k)] = Real(std::uint64_t(1) << bits) / span;
+        }
+        // Morton keys, radix-sorted (stable, so equal keys keep index order: deterministic)
+        keys_.resize(static_cast<std::size_t>(n));
+        index_.resize(static_cast<std::size_t>(n));
+        for (index_t i = 0; i < n; ++i) {
+            keys_[static_cast<std::size_t>(i)] = key(x, i);
+            index_[static_cast<std::size_t>(i)] = i;
+        }
+        radix_sort();
+        for (int k = 0; k < Dim; ++k) {
+            auto& xk = sorted_x_[static_cast<std::size_t>(k)];
+            xk.resize(static_cast<std::size_t>(n));
+            for (std::size_t j = 0; j < xk.size(); ++j) xk[j] = x(index_[j], k);
+        }
+        nodes_.clear();
+        leaves_.clear();
+        if (n == 0) return;
+        nodes_.push_back(Node{});
+        split(0, 0, static_cast<std::size_t>(n), 0);
+    }
+
+    /// Number of leaves; leaf c holds the slots [cell_begin(c), cell_end(c)), in Morton order.
+    index_t cell_count() const noexcept { return static_cast<index_t>(leaves_.size()); }
+    std::size_t cell_begin(index_t c) const noexcept { return nodes_[leaves_[static_cast<std::size_t>(c)]].first; }
+    std::size_t cell_end(index_t c) const noexcept { return nodes_[leaves_[static_cast<std::size_t>(c)]].last; }
+    /// Slot j holds particle index_of(j).
+    index_t index_of(std::size_t j) const noexcept { return index_[j]; }
+    /// Coordinate k of the particles in slot order.
+    const Real* sorted_x(int k) const noexcept { return sorted_x_[static_cast<std::size_t>(k)].data(); }
+
+    /// Call f(first, last, shift, full) for the slot range of every leaf whose box lies within `radius` of the box
+    /// [lo, hi] (minimum image in periodic directions); shift is 0 and full[k] is true in every periodic direction
+    /// (the caller takes the minimum image of each separation there).
+    template <class F>
+    void for_each_cell(const Vec<Dim, Real>& lo, const Vec<Dim, Real>& hi, Real radius, F&& f) const {
+        if (nodes_.empty()) return;
+        const std::array<Real, Dim> shift{};
+        const Real r2 = radius * radius;
+        std::array<Real, Dim> qc{}, qe{};
+        for (int k = 0; k < Dim; ++k) {
+            qc[static_cast<std::size_t>(k)] = Real(0.5) * (lo[k] + hi[k]);
+            qe[static_cast<std::size_t>(k)] = Real(0.5) * (hi[k] - lo[k]);
+        }
+        std::size_t stack[64 * (1 << Dim)];
+        std::size_t top = 0;
+        stack[top++] = 0;
+        while (top > 0) {
+            const Node& node = nodes_[stack[--top]];
+            Real d2 = 0;
+            for (int k = 0; k < Dim; ++k) {
+                const auto kk = static_cast<std::size_t>(k);
+                Real dc = std::abs(node.centre[kk] - qc[kk]);
+                dc = periodic_[kk] ? std::min(dc, length_[kk] - dc) : dc;
+                const Real gap = std::max(Real(0), dc - node.half[kk] - qe[kk]);
+                d2 += gap * gap;
+            }
+            if (!(d2 < r2)) continue;
+            if (node.children == 0) {
+                f(node.first, node.last, shift, periodic_);
+            } else {
+                for (int c = node.children - 1; c >= 0; --c) stack[top++] = node.child + static_cast<std::size_t>(c);
+            }
+        }
+    }
+
+private:
+    struct Node {
+        std::size_t first = 0, last = 0;     ///< slot range
+        std::size_t child = 0;               ///< index of the first child (children are contiguous)
+        int children = 0;                    ///< 0 for a leaf
+        std::array<Real, Dim> centre{}, half{};  ///< bounding box of the particles: centre and half-widths
+    };
+
+    void set_box(std::size_t id, const std::array<Real, Dim>& lo, const std::array<Real, Dim>& hi) {
+        for (std::size_t k = 0; k < static_cast<std::size_t>(Dim); ++k) {
+            nodes_[id].centre[k] = Real(0.5) * (lo[k] + hi[k]);
+            nodes_[id].half[k] = Real(0.5) * (hi[k] - lo[k]);
+        }
+    }
+
+    std::uint64_t key(const Positions& x, index_t i) const noexcept {
+        std::uint64_t k = 0;
+        constexpr std::uint64_t top = (std::uint64_t(1) << bits) - 1;
+        for (int d = 0; d < Dim; ++d) {
+            const Real q = (x(i, d) - origin_[static_cast<std::size_t>(d)]) * scale_[static_cast<std::size_t>(d)];
+            const std::uint64_t c = q <= 0 ? 0 : q >= Real(top) ? top : static_cast<std::uint64_t>(q);
+            for (int b = 0; b < bits; ++b) k |= ((c >> b) & 1u) << (Dim * b + d);  // interleave: bit b of d
+        }
+        return k;
+    }
+
+    /// LSD radix sort of (keys_, index_) by key, 8 bits a pass over the Dim * bits key bits.
+    void radix_sort() {
+        const std::size_t n = keys_.size();
+        key_tmp_.resize(n);
+        index_tmp_.resize(n);
+        for (int shift = 0; shift < Dim * bits; shift += 8) {
+            std::array<std::size_t, 257> count{};
+            for (std::size_t i = 0; i < n; ++i) ++count[((keys_[i] >> shift) & 0xffu) + 1];
+            for (std::size_t b = 1; b < count.size(); ++b) count[b] += count[b - 1];
+            for (std::size_t i = 0; i < n; ++i) {
+                const std::size_t to = count[(keys_[i] >> shift) & 0xffu]++;
+                key_tmp_[to] = keys_[i];
+                index_tmp_[to] = index_[i];
+            }
+            keys_.swap(key_tmp_);
+            index_.swap(index_tmp_);
+        }
+    }
+
+    /// Make node `id` over slots [first, last) at tree depth `level`: a leaf, or 2^Dim key-range children.
+    void split(std::size_t id, std::size_t first, std::size_t last, int level) {
+        nodes_[id].first = first;
+        nodes_[id].last = last;
+        if (last - first <= leaf_size_ || level >= bits) {
+            std::array<Real, Dim> lo{}, hi{};
+            lo.fill(std::numeric_limits<Real>::max());
+            hi.fill(std::numeric_limits<Real>::lowest());
+            for (std::size_t j = first; j < last; ++j)
+                for (int k = 0; k < Dim; ++k) {
+                    const auto kk = static_cast<std::size_t>(k);
+                    lo[kk] = std::min(lo[kk], sorted_x_[kk][j]);
+                    hi[kk] = std::max(hi[kk], sorted_x_[kk][j]);
+                }
+            set_box(id, lo, hi);
+            leaves_.push_back(id);
+            return;
+        }
+        // children: the ranges of equal Dim-bit digit at this level (keys are sorted, so they are contiguous)
+        const int shift = Dim * (bits - 1 - level);
+        std::array<std::size_t, (1 << Dim) + 1> bound{};
+        bound[0] = first;
+        for (int digit = 1; digit <= (1 << Dim); ++digit) {
+            const auto it = std::partition_point(keys_.begin() + static_cast<std::ptrdiff_t>(bound[static_cast<std::size_t>(digit - 1)]),
+                                                 keys_.begin() + static_cast<std::ptrdiff_t>(last), [&](std::uint64_t k) {
+                                                     return int((k >> shift) & ((1u << Dim) - 1)) < digit;
+                                                 });
+            bound[static_cast<std::size_t>(digit)] = static_cast<std::size_t>(it - keys_.begin());
+        }
+        int nonempty = 0;
+        for (int digit = 0; digit < (1 << Dim); ++digit)
+            nonempty += bound[static_cast<std::size_t>(digit + 1)] > bound[static_cast<std::size_t>(digit)] ? 1 : 0;
+        if (nonempty == 1) {  // all in one child: descend without making a node for it
+            split(id, first, last, level + 1);
+            return;
+        }
+        const std::size_t child = nodes_.size();
+        nodes_.resize(child + static_cast<std::size_t>(nonempty));
+        nodes_[id].child = child;
+        nodes_[id].children = nonempty;
+        std::size_t c = child;
+        for (int digit = 0; digit < (1 << Dim); ++digit) {
+            const std::size_t a = bound[static_cast<std::size_t>(digit)], b = bound[static_cast<std::size_t>(digit + 1)];
+            if (b > a) split(c++, a, b, level + 1);
+        }
+        std::array<Real, Dim> lo{}, hi{};
+        lo.fill(std::numeric_limits<Real>::max());
+        hi.fill(std::numeric_limits<Real>::lowest());
+        for (std::size_t k = child; k < child + static_cast<std::size_t>(nonempty); ++k)
+            for (std::size_t d = 0; d < static_cast<std::size_t>(Dim); ++d) {
+                lo[d] = std::min(lo[d], nodes_[k].centre[d] - nodes_[k].half[d]);
+                hi[d] = std::max(hi[d], nodes_[k].centre[d] + nodes_[k].half[d]);
+            }
+        set_box(id, lo, hi);
+    }
+
+    std::array<bool, Dim> periodic_{};
+    std::array<Real, Dim> origin_{}, scale_{}, length_{};
+    std::size_t leaf_size_ = 16;
+    std::vector<std::uint64_t> keys_, key_tmp_;
+    std::vector<index_t> index_, index_tmp_;
+    std::array<std::vector<Real>, Dim> sorted_x_;
+    std::vector<Node> nodes_;
+    std::vector<std::size_t> leaves_;
+};
+
+}  // namespace spmhd::neighbours

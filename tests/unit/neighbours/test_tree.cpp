@@ -1,0 +1,120 @@
+// SPDX-License-Identifier: MIT
+// The Morton tree and the lists a step builds from it equal brute force: random and clustered (1000:1), open and
+// periodic, 1D to 3D.  (1) every leaf box query returns a superset of the exact neighbours of every point in the box;
+// (2) the density pass's gather list at the converged h, and its completion to the symmetric list, equal the
+// brute-force lists at that h; (3) the tree is a partition of the particles into leaves of at most leaf_size.
+#include <catch2/catch.hpp>
+
+#include <spmhd/hydro.hpp>
+#include <spmhd/kernel.hpp>
+#include <spmhd/neighbours.hpp>
+
+#include <cmath>
+#include <random>
+#include <set>
+#include <vector>
+
+namespace {
+
+template <int Dim>
+spmhd::ParticleData<Dim, Dim> make_cloud(int n, bool clustered, unsigned seed) {
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> uni(0.0, 1.0);
+    spmhd::ParticleData<Dim, Dim> ps;
+    ps.resize(n);
+    const double rc = 0.5 * std::pow(0.5 / 1000.0, 1.0 / Dim);  // half the particles at 1000x the density
+    for (int a = 0; a < n; ++a) {
+        const bool dense = clustered && a % 2 == 0;
+        for (int k = 0; k < Dim; ++k) {
+            const double xk = dense ? 0.03 + rc * (2 * uni(rng) - 1) : uni(rng);  // straddles the periodic edge
+            ps.x(a, k) = xk < 0 ? xk + 1 : xk;
+        }
+        ps.m[a] = 1.0 / n;
+        ps.h[a] = 1.2 * std::pow(1.0 / n, 1.0 / Dim);
+        ps.u[a] = 1;
+    }
+    return ps;
+}
+
+template <int Dim>
+std::set<std::pair<spmhd::index_t, spmhd::index_t>> pairs(const spmhd::neighbours::CsrList& l) {
+    std::set<std::pair<spmhd::index_t, spmhd::index_t>> s;
+    for (spmhd::index_t a = 0; a < l.particles(); ++a)
+        for (auto it = l.begin(a); it != l.end(a); ++it) s.insert({a, spmhd::index_t(*it)});
+    return s;
+}
+
+template <int Dim>
+void check(bool periodic, bool clustered) {
+    const int n = Dim == 1 ? 300 : Dim == 2 ? 700 : 1500;
+    auto ps = make_cloud<Dim>(n, clustered, 11u + Dim);
+    const auto box = periodic ? spmhd::Box<Dim>::fully_periodic(spmhd::Vec<Dim>::Zero(), spmhd::Vec<Dim>::Ones())
+                              : spmhd::Box<Dim>::open(spmhd::Vec<Dim>::Zero(), spmhd::Vec<Dim>::Ones());
+    using K = spmhd::kernel::CubicSpline;
+    const double R = K::support;
+    spmhd::neighbours::Tree<Dim> tree;
+    tree.build(box, ps.x, 8);
+
+    // (3) a partition into small leaves, in slot order
+    std::vector<int> seen(static_cast<std::size_t>(n), 0);
+    std::size_t next = 0;
+    for (spmhd::index_t c = 0; c < tree.cell_count(); ++c) {
+        REQUIRE(tree.cell_begin(c) == next);
+        next = tree.cell_end(c);
+        CHECK(tree.cell_end(c) - tree.cell_begin(c) <= 8);
+        for (std::size_t j = tree.cell_begin(c); j < tree.cell_end(c); ++j) {
+            ++seen[static_cast<std::size_t>(tree.index_of(j))];
+            CHECK(tree.sorted_x(0)[j] == ps.x(tree.index_of(j), 0));
+        }
+    }
+    CHECK(next == static_cast<std::size_t>(n));
+    CHECK(std::count(seen.begin(), seen.end(), 1) == n);
+
+    // (2) the density pass's lists (h converged by it) against brute force at that h
+    spmhd::neighbours::CsrList gather, sym;
+    spmhd::neighbours::ListWorkspace ws;
+    spmhd::hydro::compute_density<K>(box, ps, tree, 1.2, 1e-8, 60, false, &gather);
+    CHECK(pairs<Dim>(gather) == pairs<Dim>(spmhd::neighbours::brute_force(box, ps.x, ps.h, R, spmhd::neighbours::gather)));
+    spmhd::neighbours::symmetric_from_gather(gather, box, ps.x, ps.h, R, sym, ws);
+    const auto sym_exact = spmhd::neighbours::brute_force(box, ps.x, ps.h, R, spmhd::neighbours::symmetric);
+    CHECK(pairs<Dim>(sym) == pairs<Dim>(sym_exact));
+    CHECK(sym.pairs() == sym_exact.pairs());  // no duplicates
+    spmhd::neighbours::symmetric_from_gather(gather, box, ps.x, ps.h, R, sym, ws);  // reused workspace
+    CHECK(pairs<Dim>(sym) == pairs<Dim>(sym_exact));
+
+    // (1) a query box around each leaf returns every particle within the radius of every point of it
+    std::size_t missing = 0;
+    for (spmhd::index_t c = 0; c < tree.cell_count(); ++c) {
+        spmhd::Vec<Dim> lo = spmhd::Vec<Dim>::Constant(1e300), hi = -lo;
+        for (std::size_t j = tree.cell_begin(c); j < tree.cell_end(c); ++j) {
+            lo = lo.cwiseMin(ps.pos(tree.index_of(j)));
+            hi = hi.cwiseMax(ps.pos(tree.index_of(j)));
+        }
+        double hmax = 0;
+        for (std::size_t j = tree.cell_begin(c); j < tree.cell_end(c); ++j) hmax = std::max(hmax, ps.h[tree.index_of(j)]);
+        const double radius = std::min(R * hmax, 0.49);
+        std::set<spmhd::index_t> found;
+        tree.for_each_cell(lo, hi, radius, [&](std::size_t first, std::size_t last, const auto&, const auto&) {
+            for (std::size_t j = first; j < last; ++j) found.insert(tree.index_of(j));
+        });
+        for (std::size_t j = tree.cell_begin(c); j < tree.cell_end(c); ++j) {
+            const spmhd::index_t a = tree.index_of(j);
+            for (spmhd::index_t b = 0; b < n; ++b) {
+                spmhd::Vec<Dim> d = ps.pos(a) - ps.pos(b);
+                box.minimum_image(d);
+                if (d.norm() < radius && !found.count(b)) ++missing;
+            }
+        }
+    }
+    CHECK(missing == 0);
+}
+
+}  // namespace
+
+TEMPLATE_TEST_CASE_SIG("the Morton tree's leaves and lists equal brute force", "[neighbours][tree]", ((int Dim), Dim),
+                       1, 2, 3) {
+    SECTION("random, open") { check<Dim>(false, false); }
+    SECTION("random, periodic") { check<Dim>(true, false); }
+    SECTION("clustered 1000:1, open") { check<Dim>(false, true); }
+    SECTION("clustered 1000:1, periodic") { check<Dim>(true, true); }
+}
