@@ -46,7 +46,8 @@ void particle_fields(const ParticleData<Dim, VDim, Real>& ps, index_t a) {
     auto bad = [a](const char* what, Real value, const char* rule) {
         detail::fail("particle ", a, " has ", what, " = ", value, " (", rule, ")");
     };
-    auto finite_positive = [&](const char* what, Real v) { if (!(v > 0) || !std::isfinite(v)) bad(what, v, "must be finite and > 0"); };
+    // isfinite before any comparison: a NaN never reaches an ordered compare (which raises FE_INVALID)
+    auto finite_positive = [&](const char* what, Real v) { if (!std::isfinite(v) || !(v > 0)) bad(what, v, "must be finite and > 0"); };
     finite_positive("mass m", ps.m[a]);
     finite_positive("smoothing length h", ps.h[a]);
     if (!std::isfinite(ps.u[a]) || (EvolvesEnergy && ps.u[a] < 0))

@@ -3,6 +3,8 @@
 // std::invalid_argument: exit status 2 in the drivers) that names the particle or parameter and the value.
 #include <catch2/catch.hpp>
 
+#include "support/fpe.hpp"
+
 #include <spmhd/spmhd.hpp>
 
 #include <cmath>
@@ -61,6 +63,7 @@ void bad_parameter(const Phys& phys, const char* name) {
 }  // namespace
 
 TEST_CASE("non-finite and out-of-range particle fields are refused by particle and value", "[validate][errors]") {
+    const spmhd::test::FpeTrapsOff no_traps;  // NaN and inf fed on purpose
     refused<Gas1>([](auto& ps, auto&) { ps.m[7] = 0; }, {"particle 7", "mass m = 0"});
     refused<Gas1>([](auto& ps, auto&) { ps.m[7] = -2; }, {"particle 7", "mass m = -2"});
     refused<Gas1>([](auto& ps, auto&) { ps.m[7] = inf; }, {"particle 7", "mass m = inf"});

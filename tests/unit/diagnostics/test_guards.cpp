@@ -3,6 +3,8 @@
 // and stop, energy drift warning) and the System's own stops (negative internal energy, h iteration).
 #include <catch2/catch.hpp>
 
+#include "support/fpe.hpp"
+
 #include <spmhd/diagnostics/guards.hpp>
 #include <spmhd/spmhd.hpp>
 
@@ -161,6 +163,7 @@ TEST_CASE("negative internal energy stops the run naming the particle", "[guards
     // cold gas (u = 1e-4, Mach ~ 100) streaming apart at x = 0.5, stepped at 10x the Courant limit: the P dV work overshoots
     // and u goes negative; either the state check after the step names u, or, if it happened in the first
     // half-kick, the sound speed sqrt(u) is NaN and the rate check names the particle's non-finite v_sig
+    const spmhd::test::FpeTrapsOff no_traps;  // the overshoot makes sqrt(u < 0) = NaN on purpose
     Sod phys;  // with viscosity: the streams also collide across the periodic boundary
     auto sys = line(phys, [](double x) { return x < 0.5 ? -1.0 : 1.0; }, 1e-4);
     spmhd::Leapfrog stepper;

@@ -2,6 +2,8 @@
 // Unit tests for the equations of state: P and cs values, cs^2 = (dP/drho)_s, continuity, validate().
 #include <catch2/catch.hpp>
 
+#include "support/fpe.hpp"
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -61,7 +63,10 @@ TEST_CASE("ideal gas", "[eos]") {
     CHECK_NOTHROW(IdealGas{}.validate());
     require_throws_naming(IdealGas{1.0}, "gamma");
     require_throws_naming(IdealGas{0.5}, "gamma");
-    require_throws_naming(IdealGas{std::nan("")}, "gamma");
+    {
+        const spmhd::test::FpeTrapsOff no_traps;  // a NaN parameter on purpose (its comparison raises FE_INVALID)
+        require_throws_naming(IdealGas{std::nan("")}, "gamma");
+    }
 }
 
 TEST_CASE("isothermal", "[eos]") {
