@@ -57,7 +57,7 @@ struct GuardReport {
 
 /// Guards checked after each step of a run (the time step, div B and energy).  Usage in a driver loop:
 ///   RunGuard guard(limits);
-///   guard.start(sys);                                 // reference energy, first dt
+///   guard.start(sys);                                 // reference energy, first dt (restart: start(sys, E0))
 ///   ... after each step:
 ///   const GuardReport r = guard.check(sys);
 ///   for (const auto& e : r.events) log(e.message);    // warnings and stops, once each
@@ -73,8 +73,11 @@ public:
 
     /// Take the reference state: E0 and the first dt.  check() calls it if it was not called.
     template <class Sys>
-    void start(const Sys& sys) {
-        e0_ = energy(sys);
+    void start(const Sys& sys) { start(sys, energy(sys)); }
+    /// The same with a given E0, e.g. the initial energy recorded in a checkpoint when a run is restarted.
+    template <class Sys>
+    void start(const Sys& sys, double e0) {
+        e0_ = e0;
         dt_max_ = double(sys.timestep());
         started_ = true;
     }
