@@ -28,7 +28,7 @@ struct Conductivity {
     void pair(const Pair<Dim, VDim, Real>& p, Rates<VDim, Real>& r) const noexcept {
         const Real vsig_u = std::sqrt(std::abs(p.P_a - p.P_b) * Real(2) / (p.rho_a + p.rho_b));
         r.du += p.m_b * Real(alpha_u) * vsig_u * (p.u_a - p.u_b) * Real(0.5) *
-                (p.Fa / (p.Omega_a * p.rho_a) + p.Fb / (p.Omega_b * p.rho_b));
+                (p.Fa * p.inv_OmRho_a + p.Fb * p.inv_OmRho_b);
     }
 };
 

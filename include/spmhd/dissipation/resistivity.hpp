@@ -85,7 +85,7 @@ struct Resistivity {
     void pair(const Pair<Dim, VDim, Real>& p, Rates<VDim, Real>& r) const noexcept {
         const Real alpha = Real(0.5) * (p.alphaB_a + p.alphaB_b);
         const Real vsig = Signal::speed(p);
-        const Real G = p.Fa / (p.Omega_a * p.rho_a * p.rho_a) + p.Fb / (p.Omega_b * p.rho_b * p.rho_b);
+        const Real G = p.Fa * (p.inv_OmRho_a * p.inv_rho_a) + p.Fb * (p.inv_OmRho_b * p.inv_rho_b);  // F/(Omega rho^2)
         const Vec<VDim, Real> B_ab = p.B_a - p.B_b;
         const Real c = p.m_b * alpha * vsig * G;
         r.dBevol += Real(0.5) * c * B_ab;

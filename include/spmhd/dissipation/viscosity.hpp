@@ -44,8 +44,8 @@ struct Viscosity {
         const Real w = std::max(Real(0), -p.vdotr);
         const Real vsig_a = p.alpha_a * p.cf_a + Real(beta) * w;
         const Real vsig_b = p.alpha_b * p.cf_b + Real(beta) * w;
-        const Real ga = Real(0.5) * vsig_a * p.Fa / (p.rho_a * p.Omega_a);  // <= 0
-        const Real gb = Real(0.5) * vsig_b * p.Fb / (p.rho_b * p.Omega_b);
+        const Real ga = Real(0.5) * vsig_a * p.Fa * p.inv_OmRho_a;  // F/(rho Omega) <= 0
+        const Real gb = Real(0.5) * vsig_b * p.Fb * p.inv_OmRho_b;
         // transverse (Price et al. 2018, eq. 40: q along v_ab) or along rhat, blended without a branch
         const Real t = transverse ? Real(1) : Real(0);
         const Real on = w > 0 ? Real(1) : Real(0);

@@ -102,7 +102,11 @@ ForceStats compute_forces(const Phys& phys, const Box<Dim, Real>& box, ParticleD
         p.u_a = ps.u[a]; p.alpha_a = ps.alpha[a];
         const Vec<Dim, Real> xa = ps.pos(a);
         const Vec<VDim, Real> va = ps.vel(a);
-        const Real Pa_term = p.P_a / (p.Omega_a * p.rho_a * p.rho_a);
+        p.Omega_b = p.rho_b = 1;
+        p.set_reciprocals();  // a's; b's per pair
+        const Real hinv_a = Real(1) / p.h_a;
+        const Real inv_OmRho2_a = p.inv_OmRho_a * p.inv_rho_a;  // 1/(Omega rho^2), as for b
+        const Real Pa_term = p.P_a * inv_OmRho2_a;
         const Real Rha = R * p.h_a;
         Rates<VDim, Real> rates;
         rates.vsig = p.cs_a;
@@ -122,13 +126,12 @@ ForceStats compute_forces(const Phys& phys, const Box<Dim, Real>& box, ParticleD
             p.B_a = ps.mag(a);
             p.alphaB_a = ps.alphaB[a];
             Ba2 = p.B_a.squaredNorm();
-            rates.vsig = std::sqrt(p.cs_a * p.cs_a + Ba2 / p.rho_a);
+            rates.vsig = std::sqrt(p.cs_a * p.cs_a + Ba2 * p.inv_rho_a);
         } else {
             p.B_a.setZero();
             p.B_b.setZero();
             p.alphaB_a = p.alphaB_b = 0;
         }
-        const Real inv_OmRho2_a = Real(1) / (p.Omega_a * p.rho_a * p.rho_a);
         // The pair loop writes each pair's contributions to columns of a per-thread scratch array and the sums are
         // taken afterwards, column by column in the list's fixed order: the loop itself has no reductions, no
         // branches (every pair term is branch-free or if-converted) and no aggregates that escape, so the compiler
@@ -148,6 +151,7 @@ ForceStats compute_forces(const Phys& phys, const Box<Dim, Real>& box, ParticleD
             Pair<Dim, VDim, Real> q;
             q.a = p.a; q.h_a = p.h_a; q.rho_a = p.rho_a; q.Omega_a = p.Omega_a; q.P_a = p.P_a; q.cs_a = p.cs_a;
             q.u_a = p.u_a; q.alpha_a = p.alpha_a; q.alphaB_a = p.alphaB_a; q.alphaB_b = 0;
+            q.inv_OmRho_a = p.inv_OmRho_a; q.inv_rho_a = p.inv_rho_a;
             for (int k = 0; k < VDim; ++k) { q.B_a[k] = p.B_a[k]; q.B_b[k] = 0; }
             Rates<VDim, Real> rj;
             for (int k = 0; k < VDim; ++k) { rj.dv[k] = 0; rj.dBevol[k] = 0; }
@@ -166,23 +170,26 @@ ForceStats compute_forces(const Phys& phys, const Box<Dim, Real>& box, ParticleD
             q.rhat = d * rinv;
             for (int k = 0; k < VDim; ++k) q.v_ab[k] = va[k] - ps.v(b, k);
             q.vdotr = q.v_ab.template head<Dim>().dot(q.rhat);
-            q.Fa = kernel::dw_dr<K, Dim>(r, q.h_a);
-            q.Fb = kernel::dw_dr<K, Dim>(r, q.h_b);
-            q.Wa = kernel::w<K, Dim>(r, q.h_a);
+            const Real hinv_b = Real(1) / q.h_b;
+            q.Fa = kernel::dw_dr_hinv<K, Dim>(r, hinv_a);
+            q.Fb = kernel::dw_dr_hinv<K, Dim>(r, hinv_b);
+            q.Wa = kernel::w_hinv<K, Dim>(r, hinv_a);
             q.m_b = ps.m[b];
             q.rho_b = ps.rho[b]; q.Omega_b = ps.omega[b]; q.P_b = ps.P[b]; q.cs_b = ps.cs[b];
             q.u_b = ps.u[b]; q.alpha_b = ps.alpha[b]; q.divv_b = ps.divv[b];
+            q.inv_OmRho_b = Real(1) / (q.Omega_b * q.rho_b);  // as set_reciprocals()
+            q.inv_rho_b = q.Omega_b * q.inv_OmRho_b;
             col[c_inside][j] = inside ? Real(1) : Real(0);
 
-            [[maybe_unused]] const Real Pb_term = q.P_b / (q.Omega_b * q.rho_b * q.rho_b);
+            const Real inv_OmRho2_b = q.inv_OmRho_b * q.inv_rho_b;
+            [[maybe_unused]] const Real Pb_term = q.P_b * inv_OmRho2_b;
             if constexpr (Phys::magnetic) {
                 for (int k = 0; k < VDim; ++k) q.B_b[k] = ps.B(b, k);
                 q.alphaB_b = ps.alphaB[b];
-                const Real inv_OmRho2_b = Real(1) / (q.Omega_b * q.rho_b * q.rho_b);
                 const Real Ban = q.B_a.template head<Dim>().dot(q.rhat), Bbn = q.B_b.template head<Dim>().dot(q.rhat);
                 const Real Bb2 = q.B_b.squaredNorm();
-                q.cf_a = detail::fast_speed(q.cs_a * q.cs_a, Ba2 / q.rho_a, Ban * Ban / q.rho_a);
-                q.cf_b = detail::fast_speed(q.cs_b * q.cs_b, Bb2 / q.rho_b, Bbn * Bbn / q.rho_b);
+                q.cf_a = detail::fast_speed(q.cs_a * q.cs_a, Ba2 * q.inv_rho_a, Ban * Ban * q.inv_rho_a);
+                q.cf_b = detail::fast_speed(q.cs_b * q.cs_b, Bb2 * q.inv_rho_b, Bbn * Bbn * q.inv_rho_b);
                 const Real fa = q.Fa * inv_OmRho2_a, fb = q.Fb * inv_OmRho2_b;
                 // Maxwell stress S.rhat = -(P + B^2/2) rhat + B (B.rhat)
                 rj.dv.template head<Dim>() -= q.m_b * ((q.P_a + Real(0.5) * Ba2) * fa + (q.P_b + Real(0.5) * Bb2) * fb) * q.rhat;

@@ -23,6 +23,18 @@ struct Pair {
     Real cf_a, cf_b;         ///< wave speed along rhat: sound speed (hydro) or fast magnetosonic speed (MHD)
     Vec<VDim, Real> B_a, B_b;  ///< magnetic fields (MHD; zero in hydro)
     Real alphaB_a, alphaB_b; ///< artificial-resistivity parameters (MHD)
+    /// 1/(Omega rho) and 1/rho of each particle, so that the pair terms multiply instead of divide (a division
+    /// costs ~10 multiplications in a vectorised loop); set_reciprocals() fills them from rho and Omega.
+    Real inv_OmRho_a, inv_OmRho_b, inv_rho_a, inv_rho_b;
+
+    /// inv_OmRho = 1/(Omega rho), inv_rho = Omega inv_OmRho: the same expressions for a and b, so that a pair term
+    /// is bitwise the same seen from either particle.
+    void set_reciprocals() noexcept {
+        inv_OmRho_a = Real(1) / (Omega_a * rho_a);
+        inv_rho_a = Omega_a * inv_OmRho_a;
+        inv_OmRho_b = Real(1) / (Omega_b * rho_b);
+        inv_rho_b = Omega_b * inv_OmRho_b;
+    }
 };
 
 /// What the pair terms accumulate for particle a (gather form: a only adds to its own sums).

@@ -36,6 +36,18 @@ constexpr Real dw_dr(Real r, Real h) noexcept {
     return Real(K::template sigma<Dim>) / detail::ipow<Dim + 1>(h) * K::template df<Dim>(r / h);
 }
 
+/// W and dW/dr from 1/h (the pair loops hold 1/h, so that no division is needed per pair).
+template <class K, int Dim, class Real>
+requires Kernel<K, Dim, Real>
+constexpr Real w_hinv(Real r, Real hinv) noexcept {
+    return Real(K::template sigma<Dim>) * detail::ipow<Dim>(hinv) * K::template f<Dim>(r * hinv);
+}
+template <class K, int Dim, class Real>
+requires Kernel<K, Dim, Real>
+constexpr Real dw_dr_hinv(Real r, Real hinv) noexcept {
+    return Real(K::template sigma<Dim>) * detail::ipow<Dim + 1>(hinv) * K::template df<Dim>(r * hinv);
+}
+
 /// dW/dh = -sigma_d / h^(d+1) * (d f(q) + q f'(q)), q = r/h: the grad-h term
 /// Omega_a = 1 - (dh_a/drho_a) sum_b m_b dW_ab/dh_a (Springel & Hernquist 2002; Price 2012).
 template <class K, int Dim, class Real>

@@ -58,6 +58,7 @@ PairCase<Dim> random_pair(std::mt19937_64& rng) {
     p.alphaB_a = pos(rng); p.alphaB_b = pos(rng);
     p.divv_b = uni(rng);
     for (int k = 0; k < VDim; ++k) { p.B_a[k] = uni(rng); p.B_b[k] = uni(rng); }
+    p.set_reciprocals();
     // the same pair seen from b: every a/b quantity swapped, rhat and v_ab reversed (so v_ab.rhat is unchanged)
     auto& q = c.ba;
     q = p;
@@ -69,6 +70,7 @@ PairCase<Dim> random_pair(std::mt19937_64& rng) {
     std::swap(q.rho_a, q.rho_b); std::swap(q.Omega_a, q.Omega_b); std::swap(q.u_a, q.u_b); std::swap(q.P_a, q.P_b);
     std::swap(q.cs_a, q.cs_b); std::swap(q.cf_a, q.cf_b); std::swap(q.alpha_a, q.alpha_b);
     std::swap(q.alphaB_a, q.alphaB_b); std::swap(q.B_a, q.B_b);
+    q.set_reciprocals();
     return c;
 }
 
