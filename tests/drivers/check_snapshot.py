@@ -4,7 +4,7 @@
 
 Opens a driver's snapshot with h5py and with yt (its `swift` frontend) and checks them against the same run's
 final.csv: the SWIFT layout (Header with 6-entry NumPart arrays, Units, Code, unit attributes and the Fletcher-32
-filter on every dataset), positions, densities and B at 1e-10 relative (final.csv has 12 digits), and that yt
+filter on every dataset), positions, densities and B at 1e-13 relative (final.csv has 17 digits; Coordinates are shifted by BoxLo), and that yt
 converts code units to cgs with the run's --unit-mass/--unit-length/--unit-time.  Exit status 1 on any mismatch.
 """
 import sys
@@ -19,7 +19,7 @@ def fail(msg):
     sys.exit(1)
 
 
-def close(name, got, want, rtol=1e-10):
+def close(name, got, want, rtol=1e-13):
     got, want = np.asarray(got, dtype=float), np.asarray(want, dtype=float)
     if got.shape != want.shape:
         fail(f"{name}: shape {got.shape}, expected {want.shape}")

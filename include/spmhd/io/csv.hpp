@@ -18,7 +18,7 @@ inline const char* axis(int k) { return k == 0 ? "x" : k == 1 ? "y" : "z"; }
 inline std::ofstream open(const std::string& path) {
     std::ofstream f(path);
     if (!f) throw std::runtime_error("spmhd::io: cannot open '" + path + "' for writing");
-    f << std::setprecision(12);
+    f << std::setprecision(17);  // max_digits10: every double reads back exactly (byte-identical files = same bits)
     return f;
 }
 }  // namespace detail
