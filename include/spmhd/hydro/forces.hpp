@@ -63,13 +63,15 @@ Real column_max(const Real* c, std::size_t n) noexcept {
 ///   div B_a = -1/(Omega_a rho_a) sum_b m_b (B_a - B_b).rhat F_ab(h_a),  and likewise the full gradient for |grad B|.
 /// div B control (Phys::divb_kind, compile time): the cleaning gradient and psi equation of divb/policies.hpp, the
 /// Powell source terms, or nothing; with Euler potentials B is given (from the density pass) and not evolved.
+/// `order` (optional) is the order in which to visit the particles, e.g. along the tree's Morton curve so that
+/// consecutive particles share their neighbours' cache lines; it does not change any result.
 /// Each particle accumulates only its own sums, in the fixed neighbour order of the list, so results are
 /// bitwise identical for any number of threads; the pair force is exactly antisymmetric, so linear and
 /// angular momentum are conserved to round-off.  The timestep signal speed is
 ///   v_sig,a = max_b [ max(c_a, c_b) + beta_dt max(0, -v_ab . rhat) ],  beta_dt = 2.
 template <class Phys, int Dim, int VDim, class Real>
 ForceStats compute_forces(const Phys& phys, const Box<Dim, Real>& box, ParticleData<Dim, VDim, Real>& ps,
-                          const neighbours::CsrList& list) {
+                          const neighbours::CsrList& list, const index_t* order = nullptr) {
     using K = typename Phys::kernel_type;
     constexpr Real R = Real(K::support);
     constexpr bool evolve_u = Phys::eos_type::evolves_energy;
@@ -88,7 +90,8 @@ ForceStats compute_forces(const Phys& phys, const Box<Dim, Real>& box, ParticleD
     {
     std::vector<Real> scratch;
 #pragma omp for schedule(dynamic, 64)
-    for (index_t a = 0; a < n; ++a) {
+    for (index_t slot = 0; slot < n; ++slot) {
+        const index_t a = order ? order[slot] : slot;
         if (ps.is_fixed(a)) {
             ps.a.row(a).setZero();
             ps.du[a] = 0;

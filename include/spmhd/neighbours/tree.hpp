@@ -69,8 +69,9 @@ public:
     index_t cell_count() const noexcept { return static_cast<index_t>(leaves_.size()); }
     std::size_t cell_begin(index_t c) const noexcept { return nodes_[leaves_[static_cast<std::size_t>(c)]].first; }
     std::size_t cell_end(index_t c) const noexcept { return nodes_[leaves_[static_cast<std::size_t>(c)]].last; }
-    /// Slot j holds particle index_of(j).
+    /// Slot j holds particle index_of(j); order() is that permutation (particles along the Morton curve).
     index_t index_of(std::size_t j) const noexcept { return index_[j]; }
+    const index_t* order() const noexcept { return index_.data(); }
     /// Coordinate k of the particles in slot order.
     const Real* sorted_x(int k) const noexcept { return sorted_x_[static_cast<std::size_t>(k)].data(); }
 

@@ -177,7 +177,7 @@ public:
         }
         {
             detail::PhaseTimer timer(times_.force);
-            fstats_ = hydro::compute_forces(phys_, box_, ps_, list_);
+            fstats_ = hydro::compute_forces(phys_, box_, ps_, list_, tree_.order());  // along the Morton curve
         }
         detail::PhaseTimer timer(times_.update);
         dt_ = std::numeric_limits<real_type>::infinity();
