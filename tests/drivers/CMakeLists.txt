@@ -105,7 +105,7 @@ function(spmhd_add_run_control_tests)
         add_test(NAME tools.plots COMMAND "${CMAKE_COMMAND}" -DPYTHON=${SPMHD_PYTHON3} -DTOOLS=${PROJECT_SOURCE_DIR}/tools
                  -DSHOCK_TUBE=$<TARGET_FILE:shock_tube> -DORSZAG_TANG=$<TARGET_FILE:orszag_tang>
                  -DOUT_DIR=${CMAKE_BINARY_DIR}/driver_out/tools -P "${CMAKE_CURRENT_FUNCTION_LIST_DIR}/check_tools.cmake")
-        set_tests_properties(tools.plots PROPERTIES LABELS "tools;io" TIMEOUT 300 ENVIRONMENT "${env};MPLBACKEND=Agg")
+        set_tests_properties(tools.plots PROPERTIES LABELS "tools;io" TIMEOUT 300 ENVIRONMENT "${env};MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1")
     elseif(NOT mpl_rc EQUAL 0)
         message(STATUS "spmhd: tools.plots not registered: ${SPMHD_PYTHON3} cannot import numpy and matplotlib "
                        "(apt-get install python3-numpy python3-matplotlib)")
