@@ -57,7 +57,7 @@ void BM_density_raw(benchmark::State& state) {
             double s = m[a] * K::f<3>(0.0);
             const auto* nb = gather.begin(a);
             const std::size_t c = gather.count(a);
-#pragma omp simd reduction(+ : s)
+            SPMHD_SIMD(reduction(+ : s))
             for (std::size_t j = 0; j < c; ++j) {
                 const index_t b = nb[j];
                 double r2 = 0;

@@ -45,7 +45,7 @@ void BM_force_raw(benchmark::State& state) {
             const double ha = h[a];
             const auto* nb = list.begin(a);
             const std::size_t c = list.count(a);
-#pragma omp simd reduction(+ : ax, ay, az)
+            SPMHD_SIMD(reduction(+ : ax, ay, az))
             for (std::size_t j = 0; j < c; ++j) {
                 const index_t b = nb[j];
                 double d[3], r2 = 0;

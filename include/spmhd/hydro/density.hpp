@@ -3,6 +3,7 @@
 #pragma once
 
 #include "spmhd/core/box.hpp"
+#include "spmhd/core/compiler.hpp"
 #include "spmhd/core/errors.hpp"
 #include "spmhd/core/particles.hpp"
 #include "spmhd/kernel/evaluate.hpp"
@@ -211,7 +212,7 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
                     const index_t* idx = c->index.data();
                     for (std::size_t j = 0; j < nc; ++j) {  // branch-free compaction: write always, keep if inside
                         o[kept] = static_cast<neighbours::list_index_t>(idx[j]);
-                        kept += (r2[j] < rr) & (idx[j] != a) ? 1 : 0;
+                        kept += static_cast<std::size_t>((r2[j] < rr) & (idx[j] != a));
                     }
                     out->resize(begin + kept);
                     assemble.record(a, begin, kept);
@@ -281,7 +282,7 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
                     const Real va0 = va[0], va1 = va[std::min(1, Dim - 1)], va2 = va[std::min(2, Dim - 1)];
                     Real fsum = 0, gsum = 0, count = 0;
                     Real g00 = 0, g01 = 0, g02 = 0, g10 = 0, g11 = 0, g12 = 0, g20 = 0, g21 = 0, g22 = 0;
-#pragma omp simd reduction(+ : fsum, gsum, count, g00, g01, g02, g10, g11, g12, g20, g21, g22)
+                    SPMHD_SIMD(reduction(+ : fsum, gsum, count, g00, g01, g02, g10, g11, g12, g20, g21, g22))
                     for (std::size_t j = 0; j < nc; ++j) {
                         const Real r = std::sqrt(r2[j]);
                         const Real q = r * hinv;
