@@ -84,9 +84,13 @@ template <> inline hid_t mem_type<std::uint64_t>() { return H5T_NATIVE_UINT64; }
 template <> inline hid_t file_type<std::uint8_t>() { return H5T_STD_U8LE; }
 template <> inline hid_t mem_type<std::uint8_t>() { return H5T_NATIVE_UINT8; }
 
+/// Creates (truncates) a file in the HDF5 1.8+ format, whose superblock and object headers (with their attribute
+/// messages) carry checksums: a corrupted metadata byte is then an error on opening or reading, not a misparse
+/// (the 1.6 format that H5P_DEFAULT writes has none).  Readable by HDF5 >= 1.8, h5py, yt and ParaView.
 inline Handle create_file(const std::string& path) {
-    return {H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose,
-            "cannot create '" + path + "'"};
+    Handle fapl{H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "file access properties"};
+    check(H5Pset_libver_bounds(fapl.id(), H5F_LIBVER_V18, H5F_LIBVER_LATEST), "HDF5 format version bounds");
+    return {H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.id()), H5Fclose, "cannot create '" + path + "'"};
 }
 
 /// Opens read-only; a missing, truncated (HDF5 checks the end-of-file address) or non-HDF5 file is an Error.

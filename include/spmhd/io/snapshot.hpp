@@ -25,6 +25,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <map>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -270,6 +271,7 @@ struct Snapshot {
     int dim = 0, vdim = 0;
     std::uint64_t n = 0;
     std::array<double, 3> box_size{}, box_lo{};
+    Units units{};                                     ///< /Units (mass, length, time in cgs)
     std::map<std::string, h5::Array2<double>> fields;  ///< every /PartType0 dataset, as doubles
     std::map<std::string, std::string> parameters, code;
 
@@ -282,7 +284,7 @@ struct Snapshot {
 };
 
 /// Read and check a snapshot: refuses (h5::Error, naming the file and the problem) a missing, truncated or
-/// corrupt file (Fletcher-32), missing groups or fields, NumPart arrays not of 6 entries, and fields whose
+/// corrupt file (Fletcher-32 on the data, HDF5's metadata checksums on the headers), missing groups or fields, bad units, NumPart arrays not of 6 entries, and fields whose
 /// length differs from NumPart_ThisFile[0].
 inline Snapshot read_snapshot(const std::string& path) {
     Snapshot s;
@@ -310,6 +312,18 @@ inline Snapshot read_snapshot(const std::string& path) {
             for (std::size_t k = 0; k < 3 && k < lo.size(); ++k) s.box_lo[k] = lo[k];
         }
         if (!std::isfinite(s.time)) throw h5::Error("spmhd::io: " + hw + ": Time is not finite");
+    }
+    {
+        auto g = h5::open_group(file.id(), "Units", path);
+        const std::string uw = where + " /Units";
+        s.units = {h5::read_scalar_attribute<double>(g.id(), "Unit mass in cgs (U_M)", uw),
+                   h5::read_scalar_attribute<double>(g.id(), "Unit length in cgs (U_L)", uw),
+                   h5::read_scalar_attribute<double>(g.id(), "Unit time in cgs (U_t)", uw)};
+        try {
+            s.units.validate();
+        } catch (const std::invalid_argument& e) {
+            throw h5::Error("spmhd::io: " + uw + ": " + e.what());
+        }
     }
     for (const char* grp : {"Parameters", "Code"}) {
         if (!h5::exists(file.id(), grp)) continue;

@@ -59,6 +59,7 @@ TEST_CASE("snapshot: SWIFT layout and a bit-exact round trip of the fields (1D M
     CHECK(s.parameters.at("problem") == "brio-wu");
     CHECK(s.parameters.at("Physics:gamma") == "2");
     CHECK(s.code.at("Code") == "spmhd");
+    CHECK(s.units.length_cgs == 1.496e13);
     CHECK(s.code.at("Physics").find("spmhd::Physics<true, 1") != std::string::npos);
     const auto& x = s.field("Coordinates");
     const auto& rho = s.field("Density");
@@ -148,6 +149,22 @@ TEST_CASE("snapshot: truncated, corrupt and malformed files are refused by name"
         const std::string bad = scratch("corrupt.hdf5");
         spit(bad, corrupt);
         CHECK_THROWS_WITH(spmhd::io::read_snapshot(bad), Catch::Contains("Density") && Catch::Contains("corrupt"));
+    }
+    SECTION("a flipped byte in an attribute's value fails the object header's checksum") {
+        spmhd::io::RunInfo info;
+        info.units.length_cgs = 1.496e13;  // first stored in /Units (Header holds no such value)
+        const std::string path = scratch("units.hdf5");
+        spmhd::io::write_snapshot(path, sys, info);
+        REQUIRE(spmhd::io::read_snapshot(path).units.length_cgs == 1.496e13);
+        auto corrupt = slurp(path);
+        char pattern[8];
+        std::memcpy(pattern, &info.units.length_cgs, 8);
+        const auto it = std::search(corrupt.begin(), corrupt.end(), pattern, pattern + 8);
+        REQUIRE(it != corrupt.end());
+        it[6] = char(it[6] ^ 0x01);  // a plausible wrong value: only a checksum can tell
+        const std::string bad = scratch("corrupt_metadata.hdf5");
+        spit(bad, corrupt);
+        CHECK_THROWS_WITH(spmhd::io::read_snapshot(bad), Catch::Contains("Units") && Catch::Contains("corrupt_metadata.hdf5"));
     }
     SECTION("not HDF5 at all") {
         const std::string bad = scratch("text.hdf5");
