@@ -8,6 +8,7 @@
 #include <spmhd/io/csv.hpp>
 #include <spmhd/spmhd.hpp>
 #include <spmhd/diagnostics/divb.hpp>
+#include <spmhd/diagnostics/guards.hpp>
 #if SPMHD_HAS_HDF5
 #include <spmhd/io/checkpoint.hpp>
 #include <spmhd/io/xdmf.hpp>
@@ -253,6 +254,17 @@ void evolve_and_write_with(Stepper& stepper, Sys& sys, double t_end, const std::
     for (const auto& row : kept) globals.raw(row);
     const bool continuing = !kept.empty();  // the restart time's row is already there
 
+    // Run guards (diagnostics/guards.hpp), checked after every step: warnings (div B measure above 0.1, energy drift
+    // above 1%) go to stderr once; a time step below dt_min or collapsing (1e-6 of the largest so far) stops the run,
+    // after final.csv, globals.csv and (with --checkpoint-dt or --snapshot-dt) a checkpoint are written: exit status 3.
+    // The drivers do not stop on div B (the div B drivers study its growth).
+    spmhd::diagnostics::GuardLimits guard_limits;
+    guard_limits.divb_stop = std::numeric_limits<double>::infinity();
+    spmhd::diagnostics::RunGuard guard(guard_limits);
+    if (rc.restart.empty()) guard.start(sys);
+    else guard.start(sys, start.etot);  // the energy of the original run's start, from the checkpoint
+    const std::string program = args ? args->program() : std::string("run");
+
     const double t_begin = double(sys.time());
     const auto wall0 = std::chrono::steady_clock::now();
     double last_t = t_begin;
@@ -274,6 +286,16 @@ void evolve_and_write_with(Stepper& stepper, Sys& sys, double t_end, const std::
         write_row(s);
         const bool stepped = s.time() > last_t;
         if (stepped) each_step(s);
+        if (stepped) {
+            const auto report = guard.check(s);
+            for (const auto& e : report.events) std::fprintf(stderr, "%s: %s\n", program.c_str(), e.message.c_str());
+            if (report.stop()) {  // nothing is lost: the state at the stop is written first
+                globals.flush();
+                spmhd::io::write_particles(dir + "/final.csv", s);
+                if (ckpts.on() || snaps.on()) write_checkpoint(s);
+                spmhd::diagnostics::RunGuard::raise(report);
+            }
+        }
         if (stepped && rc.progress > 0 && s.steps() % rc.progress == 0) {
             const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
             const double done = double(s.time()) - t_begin;

@@ -108,6 +108,10 @@ public:
             for (index_t a = 0; a < n; ++a)
                 if (ps_.is_fixed(a)) ps_.divv[a] = 0, ps_.shear2[a] = 0;
         for (index_t a = 0; a < n; ++a) {
+            if (Phys::eos_type::evolves_energy && !(ps_.u[a] >= 0))  // e.g. after the predictor half kick
+                throw PhysicsError(detail::cat("spmhd::System: particle ", a, " has internal energy u = ", ps_.u[a],
+                                               " at t = ", t_, " (negative or NaN) before the equation of state; "
+                                               "reduce the timestep or add dissipation"));
             const auto th = phys_.eos.evaluate(ps_.rho[a], ps_.u[a]);
             ps_.P[a] = th.P;
             ps_.cs[a] = th.cs;
