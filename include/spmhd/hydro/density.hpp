@@ -20,6 +20,13 @@
 #include <type_traits>
 #include <vector>
 
+// Clang reports every vectorisation hint it cannot honour (-Wpass-failed), e.g. in unoptimised or -O1 builds, where
+// it does not vectorise at all: the hints are requests, so that warning is off for these loops.
+#if defined(__clang__)
+#pragma clang diagnostic push
+#pragma clang diagnostic ignored "-Wpass-failed"
+#endif
+
 namespace spmhd::hydro {
 
 /// How the h-rho iteration went, for diagnostics and the performance benchmarks.
@@ -388,3 +395,7 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
 }
 
 }  // namespace spmhd::hydro
+
+#if defined(__clang__)
+#pragma clang diagnostic pop
+#endif

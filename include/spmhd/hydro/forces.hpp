@@ -20,6 +20,13 @@
 #include <type_traits>
 #include <vector>
 
+// Clang reports every vectorisation hint it cannot honour (-Wpass-failed), e.g. in unoptimised or -O1 builds, where
+// it does not vectorise at all: the hints are requests, so that warning is off for these loops.
+#if defined(__clang__)
+#pragma clang diagnostic push
+#pragma clang diagnostic ignored "-Wpass-failed"
+#endif
+
 namespace spmhd::hydro {
 
 /// Statistics of one force evaluation.
@@ -291,3 +298,7 @@ ForceStats compute_forces(const Phys& phys, const Box<Dim, Real>& box, ParticleD
 }
 
 }  // namespace spmhd::hydro
+
+#if defined(__clang__)
+#pragma clang diagnostic pop
+#endif
