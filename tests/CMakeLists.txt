@@ -48,6 +48,14 @@ foreach(rel IN LISTS unit_sources)
     endif()
 endforeach()
 
+# The compaction's vector path (core/compress.hpp, AVX-512) is compiled only for a machine that has it: this test is
+# built for the machine it runs on, so that there it checks the vector path against the scalar one.
+include(CheckCXXCompilerFlag)
+check_cxx_compiler_flag(-march=native SPMHD_HAVE_MARCH_NATIVE)
+if(SPMHD_HAVE_MARCH_NATIVE AND TARGET test_core_compress)
+    target_compile_options(test_core_compress PRIVATE -march=native)
+endif()
+
 # Static tests (concepts and traits checked with static_assert, plus any run-time cases).
 file(GLOB static_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/static/test_*.cpp")
 foreach(source IN LISTS static_sources)

@@ -4,10 +4,10 @@
 
 #include "spmhd/core/box.hpp"
 #include "spmhd/core/compiler.hpp"
+#include "spmhd/core/compress.hpp"
 #include "spmhd/core/errors.hpp"
 #include "spmhd/core/particles.hpp"
 #include "spmhd/kernel/evaluate.hpp"
-#include "spmhd/neighbours/cell_grid.hpp"
 #include "spmhd/neighbours/neighbour_list.hpp"
 #include "spmhd/neighbours/tree.hpp"
 
@@ -50,35 +50,39 @@ std::string h_failure_message(index_t a, const Vec<Dim, Real>& xa, int iteration
     return os.str();
 }
 
-/// The candidate neighbours of a group of particles (the particles of one grid cell, or one particle), copied
-/// once into contiguous arrays so that every kernel sum over them is one unit-stride vectorised loop: every
-/// particle within `radius` of the group's bounding box [lo, hi], with its position, the periodic shift of the
-/// image found (r_ab = (x_a - x_b) - shift, bitwise what Box::minimum_image gives), mass and velocity.
-/// In a direction where the query wraps the whole periodic box (`image`), the shift is 0 and each pair takes the
-/// minimum image instead.  Also per-candidate scratch for one member at a time.
+/// The candidate neighbours of a group of particles (one tree leaf, or one particle), copied once into contiguous
+/// arrays so that every kernel sum over them is one unit-stride vectorised loop: every particle within `radius` of
+/// the group's bounding box [lo, hi], with its position, mass and velocity.  In a periodic direction (`image`) each
+/// pair takes the minimum image.  Also per-candidate scratch for one member at a time.
 template <int Dim, class Real>
 struct Candidates {
     std::vector<index_t> index;
-    std::array<std::vector<Real>, Dim> x, shift, v;
+    std::array<std::vector<Real>, Dim> x, v;
     std::vector<Real> m;
     std::vector<Real> r2;                 ///< scratch: |r_ab|^2 for the current member a
     std::array<std::vector<Real>, Dim> d;  ///< scratch: r_ab for the current member a
+    std::vector<std::uint8_t> mask;       ///< scratch: one bit per candidate (simd::compress)
+    std::vector<Real> gap2;               ///< scratch of collect_candidates: squared distance to the group's box
+    std::vector<std::pair<std::size_t, std::size_t>> runs;  ///< scratch of collect_candidates: slot ranges
     std::array<bool, Dim> image{};
     Real radius = 0;
     Vec<Dim, Real> lo, hi;
     std::size_t count = 0;
 
     std::size_t size() const noexcept { return count; }
-    /// Make room for n candidates (sizes only grow, so steady state allocates nothing).
+    /// Make room for n candidates and the compaction's slack (sizes only grow: steady state allocates nothing).
     void reserve(std::size_t n) {
+        n += simd::compress_slack;
         if (n <= index.size()) return;
         n = std::max(n, 2 * index.size());
         index.resize(n);
         m.resize(n);
         r2.resize(n);
+        gap2.resize(n);
+        mask.resize(simd::mask_bytes(n));
         for (int k = 0; k < Dim; ++k) {
             const auto kk = static_cast<std::size_t>(k);
-            x[kk].resize(n); shift[kk].resize(n); v[kk].resize(n); d[kk].resize(n);
+            x[kk].resize(n); v[kk].resize(n); d[kk].resize(n);
         }
     }
     /// True when every particle within `reach` of xa is among the candidates.
@@ -87,49 +91,75 @@ struct Candidates {
     }
 };
 
-/// Fill c with every particle within `radius` of the box [lo, hi]: the grid's cells near the box, then a distance
-/// test per particle, appended without a branch (written at the end, kept by advancing the count).
-template <class Search, int Dim, int VDim, class Real>
-void collect_candidates(const Search& grid, const Box<Dim, Real>& box,
-                        const ParticleData<Dim, VDim, Real>& ps, const Vec<Dim, Real>& lo, const Vec<Dim, Real>& hi,
-                        Real radius, Candidates<Dim, Real>& c) {
+/// The particles' mass and velocity in the tree's slot order, so that the candidates are copied from contiguous
+/// memory (positions: Tree::sorted_x).
+template <int Dim, class Real>
+struct SlotFields {
+    std::vector<Real> m;
+    std::array<std::vector<Real>, Dim> v;
+
+    template <int VDim>
+    void fill(const neighbours::Tree<Dim, Real>& tree, const ParticleData<Dim, VDim, Real>& ps) {
+        const index_t n = ps.size();
+        m.resize(static_cast<std::size_t>(n));
+        for (auto& vk : v) vk.resize(static_cast<std::size_t>(n));
+        const index_t* order = tree.order();
+#pragma omp parallel for schedule(static)
+        for (index_t j = 0; j < n; ++j) {
+            const index_t b = order[j];
+            m[static_cast<std::size_t>(j)] = ps.m[b];
+            for (int k = 0; k < Dim; ++k) v[static_cast<std::size_t>(k)][static_cast<std::size_t>(j)] = ps.v(b, k);
+        }
+    }
+};
+
+/// Fill c with every particle within `radius` of the box [lo, hi]: the tree's leaves near the box (consecutive
+/// slot ranges joined), then, per range, a vectorised distance test and a compaction of the particles that pass.
+template <int Dim, class Real>
+void collect_candidates(const neighbours::Tree<Dim, Real>& tree, const Box<Dim, Real>& box, const SlotFields<Dim, Real>& slots,
+                        const Vec<Dim, Real>& lo, const Vec<Dim, Real>& hi, Real radius, Candidates<Dim, Real>& c) {
     c.count = 0;
     c.lo = lo;
     c.hi = hi;
     c.radius = radius;
+    c.runs.clear();
+    std::size_t total = 0;
+    tree.for_each_cell(lo, hi, radius, [&](std::size_t first, std::size_t last, const std::array<Real, Dim>&,
+                                           const std::array<bool, Dim>& full) {
+        c.image = full;  // the tree's shift is always 0: minimum image per pair where full
+        total += last - first;
+        if (!c.runs.empty() && c.runs.back().second == first) c.runs.back().second = last;
+        else c.runs.emplace_back(first, last);
+    });
+    c.reserve(total);
     const Vec<Dim, Real> centre = Real(0.5) * (lo + hi), half = Real(0.5) * (hi - lo);
     const Real rr = radius * radius;
-    grid.for_each_cell(lo, hi, radius, [&](std::size_t first, std::size_t last, const std::array<Real, Dim>& shift,
-                                           const std::array<bool, Dim>& full) {
-        c.image = full;
-        c.reserve(c.count + (last - first));
-        std::size_t n = c.count;
-        Real L[Dim], half_L[Dim];  // minimum image as selects: half_L = infinity where the query gives the image
+    for (const auto& [first, last] : c.runs) {
+        const std::size_t len = last - first;
+        Real* g2 = c.gap2.data();
+        for (int k = 0; k < Dim; ++k) {  // squared distance from each particle's image to the box
+            const Real* xs = tree.sorted_x(k) + first;
+            const Real ck = centre[k], hk = half[k], L = box.length(k), halfL = Real(0.5) * L;
+            const bool img = c.image[static_cast<std::size_t>(k)];
+#pragma omp simd
+            for (std::size_t j = 0; j < len; ++j) {
+                Real dk = ck - xs[j];
+                if (img) dk = dk > halfL ? dk - L : (dk < -halfL ? dk + L : dk);
+                const Real gap = std::max(Real(0), std::abs(dk) - hk);
+                g2[j] = (k == 0 ? Real(0) : g2[j]) + gap * gap;
+            }
+        }
+        simd::mask_less(g2, rr, len, c.mask.data());
+        const std::size_t n = c.count;
+        const std::size_t kept = simd::compress(tree.order() + first, len, c.mask.data(), c.index.data() + n);
+        simd::compress(slots.m.data() + first, len, c.mask.data(), c.m.data() + n);
         for (int k = 0; k < Dim; ++k) {
-            L[k] = box.length(k);
-            half_L[k] = full[static_cast<std::size_t>(k)] ? Real(0.5) * L[k] : std::numeric_limits<Real>::infinity();
+            const auto kk = static_cast<std::size_t>(k);
+            simd::compress(tree.sorted_x(k) + first, len, c.mask.data(), c.x[kk].data() + n);
+            simd::compress(slots.v[kk].data() + first, len, c.mask.data(), c.v[kk].data() + n);
         }
-        for (std::size_t j = first; j < last; ++j) {
-            Real g2 = 0;  // squared distance from the image to the box
-            for (int k = 0; k < Dim; ++k) {
-                Real dk = (centre[k] - grid.sorted_x(k)[j]) - shift[static_cast<std::size_t>(k)];
-                dk = dk > half_L[k] ? dk - L[k] : (dk < -half_L[k] ? dk + L[k] : dk);
-                const Real gap = std::max(Real(0), std::abs(dk) - half[k]);
-                g2 += gap * gap;
-            }
-            const index_t b = grid.index_of(j);
-            c.index[n] = b;
-            c.m[n] = ps.m[b];
-            for (int k = 0; k < Dim; ++k) {
-                const auto kk = static_cast<std::size_t>(k);
-                c.x[kk][n] = grid.sorted_x(k)[j];
-                c.shift[kk][n] = shift[kk];
-                c.v[kk][n] = ps.v(b, k);
-            }
-            n += g2 < rr ? 1 : 0;
-        }
-        c.count = n;
-    });
+        c.count = n + kept;
+    }
 }
 }  // namespace detail
 
@@ -144,7 +174,7 @@ void collect_candidates(const Search& grid, const Box<Dim, Real>& box,
 /// giving div v and tr(S S^T) of its traceless symmetric part.  Fixed (boundary) particles keep h, rho and Omega
 /// unless `solve_fixed` (done once at set-up, so that they are in equilibrium with the free particles beside them).
 ///
-/// `grid` is a neighbours::Tree (its leaves are the groups) or a neighbours::CellGrid (its cells are).
+/// `grid` is the neighbours::Tree of the current positions; its leaves are the groups.
 /// Work is done per group: the candidates of all the group's particles (within 1.1 R h_max of its
 /// bounding box) are collected once into contiguous arrays, then each particle iterates on its own over them,
 /// so a converged particle costs nothing more.  The sums are vectorised loops with the h-dependent factors taken
@@ -155,9 +185,9 @@ void collect_candidates(const Search& grid, const Box<Dim, Real>& box,
 /// particles not re-solved use their h), so that no second grid query is needed; `assembler`, if given, records the
 /// same list in its per-thread buffers (kept between calls), where it can be read as a list without copying.
 /// Throws PhysicsError naming the particle, its neighbour count and h history if it does not converge.
-template <class K, class Search, int Dim, int VDim, class Real>
+template <class K, int Dim, int VDim, class Real>
 DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, Real>& ps,
-                             const Search& grid, std::type_identity_t<Real> hfact, std::type_identity_t<Real> tol, int max_iter,
+                             const neighbours::Tree<Dim, Real>& grid, std::type_identity_t<Real> hfact, std::type_identity_t<Real> tol, int max_iter,
                              bool solve_fixed = false, neighbours::CsrList* gather = nullptr,
                              neighbours::CsrAssembler* assembler = nullptr) {
     constexpr Real R = Real(K::support);
@@ -177,6 +207,8 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
     const bool lists = gather || assembler;  // record the gather list
     if (lists) assemble.reset(n);
     const index_t ncells = grid.cell_count();
+    detail::SlotFields<Dim, Real> slots;
+    slots.fill(grid, ps);
 
 #pragma omp parallel reduction(max : max_it) reduction(+ : tot_it, nsum)
     {
@@ -195,7 +227,7 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
                 hi = hi.cwiseMax(ps.pos(a));
                 hmax = std::max(hmax, ps.h[a]);
             }
-            detail::collect_candidates(grid, box, ps, lo, hi, std::min(Real(1.1) * R * hmax, half_box), group);
+            detail::collect_candidates(grid, box, slots, lo, hi, std::min(Real(1.1) * R * hmax, half_box), group);
 
             for (std::size_t slot = first; slot < last; ++slot) {
                 const index_t a = grid.index_of(slot);
@@ -204,22 +236,22 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
                 detail::Candidates<Dim, Real>* c = &group;
                 auto ensure = [&](Real reach) {  // candidates that hold every particle within reach of x_a
                     if (!c->covers(xa, reach)) {
-                        detail::collect_candidates(grid, box, ps, xa, xa, std::min(Real(1.25) * reach, half_box), own);
+                        detail::collect_candidates(grid, box, slots, xa, xa, std::min(Real(1.25) * reach, half_box), own);
                         c = &own;
                     }
                 };
                 auto emit = [&](Real h) {  // the gather list at h (r2 of the candidates computed at this h)
                     if (!lists) return;
                     const std::size_t begin = out->size(), nc = c->size();
-                    const Real rr = R * h * R * h;
-                    out->resize(begin + nc);  // capacity is kept between calls
+                    out->resize(begin + nc + simd::compress_slack);  // capacity is kept between calls
                     neighbours::list_index_t* o = out->data() + begin;
-                    std::size_t kept = 0;
-                    const Real* r2 = c->r2.data();
-                    const index_t* idx = c->index.data();
-                    for (std::size_t j = 0; j < nc; ++j) {  // branch-free compaction: write always, keep if inside
-                        o[kept] = static_cast<neighbours::list_index_t>(idx[j]);
-                        kept += static_cast<std::size_t>((r2[j] < rr) & (idx[j] != a));
+                    simd::mask_less(c->r2.data(), R * h * R * h, nc, c->mask.data());
+                    std::size_t kept = simd::compress(c->index.data(), nc, c->mask.data(), o);
+                    // the particle itself is the candidate at r = 0: removed, keeping the order
+                    neighbours::list_index_t* self = std::find(o, o + kept, static_cast<neighbours::list_index_t>(a));
+                    if (self != o + kept) {
+                        std::copy(self + 1, o + kept, self);
+                        --kept;
                     }
                     out->resize(begin + kept);
                     assemble.record(a, begin, kept);
@@ -227,27 +259,17 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
                 auto squared_distances = [&] {
                     const std::size_t nc = c->size();
                     Real* r2 = c->r2.data();
-                    std::fill(r2, r2 + nc, Real(0));
-                    for (int k = 0; k < Dim; ++k) {  // one unit-stride loop per direction
+                    for (int k = 0; k < Dim; ++k) {  // one unit-stride loop per direction; r2 = 0 + d0^2 + ...
                         const Real* xb = c->x[static_cast<std::size_t>(k)].data();
-                        const Real* sb = c->shift[static_cast<std::size_t>(k)].data();
                         Real* d = c->d[static_cast<std::size_t>(k)].data();
                         const Real xk = xa[k], L = box.length(k), halfL = Real(0.5) * L;
-                        if (c->image[static_cast<std::size_t>(k)]) {
+                        const bool img = c->image[static_cast<std::size_t>(k)];
 #pragma omp simd
-                            for (std::size_t j = 0; j < nc; ++j) {
-                                Real dk = (xk - xb[j]) - sb[j];
-                                dk = dk > halfL ? dk - L : (dk < -halfL ? dk + L : dk);
-                                d[j] = dk;
-                                r2[j] += dk * dk;
-                            }
-                        } else {
-#pragma omp simd
-                            for (std::size_t j = 0; j < nc; ++j) {
-                                const Real dk = (xk - xb[j]) - sb[j];
-                                d[j] = dk;
-                                r2[j] += dk * dk;
-                            }
+                        for (std::size_t j = 0; j < nc; ++j) {
+                            Real dk = xk - xb[j];
+                            if (img) dk = dk > halfL ? dk - L : (dk < -halfL ? dk + L : dk);
+                            d[j] = dk;
+                            r2[j] = (k == 0 ? Real(0) : r2[j]) + dk * dk;
                         }
                     }
                 };

@@ -1,0 +1,125 @@
+// SPDX-License-Identifier: MIT
+// Stream compaction ("left-packing"): the elements of a column whose mask bit is set, written contiguously in order.
+#pragma once
+
+#include <bit>
+#include <cstddef>
+#include <cstdint>
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+#include <immintrin.h>
+#define SPMHD_COMPRESS_AVX512 1
+#endif
+
+namespace spmhd::simd {
+
+/// Compaction writes whole vectors: the output may be written up to `compress_slack` elements past the last kept
+/// one, so an output buffer for n candidates holds n + compress_slack elements.
+inline constexpr std::size_t compress_slack = 8;
+
+/// Number of mask bytes for n elements: byte g holds the bits of elements 8g .. 8g + 7 (bit i for element 8g + i).
+constexpr std::size_t mask_bytes(std::size_t n) noexcept { return (n + 7) / 8; }
+
+/// mask bit j = (a[j] < bound), j < n; the bits past n in the last byte are 0.
+inline void mask_less(const double* a, double bound, std::size_t n, std::uint8_t* mask) noexcept {
+#if defined(SPMHD_COMPRESS_AVX512)
+    const __m512d b = _mm512_set1_pd(bound);
+    std::size_t g = 0;
+    for (; 8 * g + 8 <= n; ++g) mask[g] = _mm512_cmp_pd_mask(_mm512_loadu_pd(a + 8 * g), b, _CMP_LT_OQ);
+    if (8 * g < n) {
+        const __mmask8 tail = static_cast<__mmask8>((1u << (n - 8 * g)) - 1u);
+        mask[g] = _mm512_mask_cmp_pd_mask(tail, _mm512_maskz_loadu_pd(tail, a + 8 * g), b, _CMP_LT_OQ);
+    }
+#else
+    for (std::size_t g = 0; g < mask_bytes(n); ++g) {
+        unsigned bits = 0;
+        for (std::size_t i = 0; i < 8 && 8 * g + i < n; ++i) bits |= unsigned(a[8 * g + i] < bound) << i;
+        mask[g] = static_cast<std::uint8_t>(bits);
+    }
+#endif
+}
+
+/// Number of set bits of the mask of n elements.
+inline std::size_t mask_count(const std::uint8_t* mask, std::size_t n) noexcept {
+    std::size_t c = 0;
+    for (std::size_t g = 0; g < mask_bytes(n); ++g) c += static_cast<std::size_t>(std::popcount(unsigned(mask[g])));
+    return c;
+}
+
+namespace detail {
+template <class In, class Out>
+std::size_t compress_scalar(const In* in, std::size_t n, const std::uint8_t* mask, Out* out) noexcept {
+    std::size_t kept = 0;
+    for (std::size_t j = 0; j < n; ++j) {  // branch-free: write always, advance when kept
+        out[kept] = static_cast<Out>(in[j]);
+        kept += (mask[j / 8] >> (j % 8)) & 1u;
+    }
+    return kept;
+}
+}  // namespace detail
+
+/// out[0 .. k) = the in[j] with mask bit j set, in increasing j; returns k.  Reads no element at or past n; writes
+/// up to compress_slack elements past out + k.
+inline std::size_t compress(const double* in, std::size_t n, const std::uint8_t* mask, double* out) noexcept {
+#if defined(SPMHD_COMPRESS_AVX512)
+    std::size_t kept = 0, g = 0;
+    for (; 8 * g + 8 <= n; ++g) {
+        const __mmask8 k = mask[g];
+        _mm512_storeu_pd(out + kept, _mm512_maskz_compress_pd(k, _mm512_loadu_pd(in + 8 * g)));
+        kept += static_cast<std::size_t>(std::popcount(unsigned(k)));
+    }
+    if (8 * g < n) {
+        const __mmask8 tail = static_cast<__mmask8>((1u << (n - 8 * g)) - 1u), k = mask[g] & tail;
+        _mm512_storeu_pd(out + kept, _mm512_maskz_compress_pd(k, _mm512_maskz_loadu_pd(tail, in + 8 * g)));
+        kept += static_cast<std::size_t>(std::popcount(unsigned(k)));
+    }
+    return kept;
+#else
+    return detail::compress_scalar(in, n, mask, out);
+#endif
+}
+
+/// As compress(double), for 64-bit indices.
+inline std::size_t compress(const std::int64_t* in, std::size_t n, const std::uint8_t* mask, std::int64_t* out) noexcept {
+#if defined(SPMHD_COMPRESS_AVX512)
+    std::size_t kept = 0, g = 0;
+    for (; 8 * g + 8 <= n; ++g) {
+        const __mmask8 k = mask[g];
+        const __m512i v = _mm512_loadu_si512(in + 8 * g);
+        _mm512_storeu_si512(out + kept, _mm512_maskz_compress_epi64(k, v));
+        kept += static_cast<std::size_t>(std::popcount(unsigned(k)));
+    }
+    if (8 * g < n) {
+        const __mmask8 tail = static_cast<__mmask8>((1u << (n - 8 * g)) - 1u), k = mask[g] & tail;
+        const __m512i v = _mm512_maskz_loadu_epi64(tail, in + 8 * g);
+        _mm512_storeu_si512(out + kept, _mm512_maskz_compress_epi64(k, v));
+        kept += static_cast<std::size_t>(std::popcount(unsigned(k)));
+    }
+    return kept;
+#else
+    return detail::compress_scalar(in, n, mask, out);
+#endif
+}
+
+/// As compress(int64), narrowing each kept index to 32 bits (the caller has checked that they fit).
+inline std::size_t compress(const std::int64_t* in, std::size_t n, const std::uint8_t* mask, std::uint32_t* out) noexcept {
+#if defined(SPMHD_COMPRESS_AVX512)
+    std::size_t kept = 0, g = 0;
+    for (; 8 * g + 8 <= n; ++g) {
+        const __mmask8 k = mask[g];
+        const __m512i v = _mm512_maskz_compress_epi64(k, _mm512_loadu_si512(in + 8 * g));
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + kept), _mm512_maskz_cvtepi64_epi32(__mmask8(0xff), v));
+        kept += static_cast<std::size_t>(std::popcount(unsigned(k)));
+    }
+    if (8 * g < n) {
+        const __mmask8 tail = static_cast<__mmask8>((1u << (n - 8 * g)) - 1u), k = mask[g] & tail;
+        const __m512i v = _mm512_maskz_compress_epi64(k, _mm512_maskz_loadu_epi64(tail, in + 8 * g));
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + kept), _mm512_maskz_cvtepi64_epi32(__mmask8(0xff), v));
+        kept += static_cast<std::size_t>(std::popcount(unsigned(k)));
+    }
+    return kept;
+#else
+    return detail::compress_scalar(in, n, mask, out);
+#endif
+}
+
+}  // namespace spmhd::simd
