@@ -207,14 +207,15 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
     const bool lists = gather || assembler;  // record the gather list
     if (lists) assemble.reset(n);
     const index_t ncells = grid.cell_count();
-    detail::SlotFields<Dim, Real> slots;
-    slots.fill(grid, ps);
+    static thread_local detail::SlotFields<Dim, Real> kept_slots;  // the calling thread's, kept between calls
+    const detail::SlotFields<Dim, Real>& slots = kept_slots;        // (the name, not the thread_local, is shared)
+    kept_slots.fill(grid, ps);
 
 #pragma omp parallel reduction(max : max_it) reduction(+ : tot_it, nsum)
     {
         // per OS thread, kept between calls (no allocation in a steady state)
         thread_local detail::Candidates<Dim, Real> group, own;
-        std::vector<neighbours::list_index_t>* out = lists ? &assemble.thread_buffer() : nullptr;
+        neighbours::CsrAssembler::Buffer* out = lists ? &assemble.thread_buffer() : nullptr;
 #pragma omp for schedule(dynamic, 4)
         for (index_t cell = 0; cell < ncells; ++cell) {
             const std::size_t first = grid.cell_begin(cell), last = grid.cell_end(cell);

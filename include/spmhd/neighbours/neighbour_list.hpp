@@ -4,6 +4,7 @@
 
 #include "spmhd/core/box.hpp"
 #include "spmhd/core/errors.hpp"
+#include "spmhd/core/uninitialised.hpp"
 #include "spmhd/neighbours/cell_grid.hpp"
 
 #include <algorithm>
@@ -75,8 +76,10 @@ public:
         for (auto& b : buffers_) b.clear();
         where_.resize(static_cast<std::size_t>(n));  // every particle records its slot once, so no clearing
     }
+    /// One thread's buffer: resize() leaves new entries unwritten.
+    using Buffer = uninitialised_vector<list_index_t>;
     /// The calling thread's buffer (inside the parallel region).
-    std::vector<list_index_t>& thread_buffer() { return buffers_[static_cast<std::size_t>(thread())]; }
+    Buffer& thread_buffer() { return buffers_[static_cast<std::size_t>(thread())]; }
     /// Particle a's neighbours are thread_buffer()[first, first + count) of the calling thread.
     void record(index_t a, std::size_t first, std::size_t count) {
         where_[static_cast<std::size_t>(a)] = Slot{static_cast<std::uint32_t>(thread()), static_cast<std::uint32_t>(count), first};
@@ -124,7 +127,7 @@ private:
         return 0;
 #endif
     }
-    std::vector<std::vector<list_index_t>> buffers_;
+    std::vector<Buffer> buffers_;
     std::vector<Slot> where_;
 };
 
