@@ -1,19 +1,18 @@
 // SPDX-License-Identifier: MIT
-// libFuzzer harness for the HDF5 snapshot reader (io::read_snapshot): any byte string, written to a file, must be
-// read or refused with an exception; never a crash, a hang, a leak or undefined behaviour.
-// Build (clang): clang++ -std=c++20 -g -O1 -fsanitize=fuzzer,address,undefined -fopenmp -I include
-//   -I /usr/include/eigen3 -I /usr/include/hdf5/serial tests/fuzz/fuzz_snapshot_reader.cpp
-//   -L /usr/lib/x86_64-linux-gnu/hdf5/serial -lhdf5 -o fuzz_snapshot_reader
-// Run: ./fuzz_snapshot_reader -max_total_time=60 CORPUS_COPY tests/fuzz/corpus/snapshot
-// Seed: tests/fuzz/corpus/snapshot/ holds a valid 8-particle snapshot (written by write_snapshot).
+// libFuzzer harness for the HDF5 readers: any byte string, written to a file, is read with io::read_snapshot and
+// with io::read_checkpoint<1, 1> (as --restart does).  Each must read the file or refuse it with an h5::Error (any
+// other exception escapes and is reported as a crash) and leave no HDF5 object open; never a crash, a hang, a leak
+// or undefined behaviour.  Built and run by scripts/fuzz.sh (clang, -fsanitize=fuzzer,address,undefined).
+// Seeds: tests/fuzz/corpus/snapshot_reader/ (written by tests/fuzz/make_seeds.cpp); past findings, run first:
+// tests/fuzz/regressions/snapshot_reader/.
 #define SPMHD_HAS_HDF5 1
+#include <spmhd/io/checkpoint.hpp>
 #include <spmhd/io/snapshot.hpp>
 
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
-#include <exception>
 #include <string>
 #include <unistd.h>
 
@@ -22,6 +21,15 @@ namespace {
 const std::string& scratch() {
     static const std::string path = "/tmp/spmhd_fuzz_snapshot_" + std::to_string(::getpid()) + ".hdf5";
     return path;
+}
+
+/// Every HDF5 object the readers opened is closed again, on the error paths too.
+void check_nothing_open(const char* reader) {
+    const ssize_t open_objects = H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL);
+    if (open_objects != 0) {
+        std::fprintf(stderr, "fuzz_snapshot_reader: %zd HDF5 objects left open by %s\n", open_objects, reader);
+        std::abort();
+    }
 }
 }  // namespace
 
@@ -33,14 +41,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     try {
         const auto s = spmhd::io::read_snapshot(scratch());
         (void)s;
-    } catch (const std::exception&) {
+    } catch (const spmhd::io::h5::Error&) {
         // refused: the promised behaviour for a bad file
     }
-    // every HDF5 handle the reader opened is closed again, on the error paths too
-    const ssize_t open_objects = H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL);
-    if (open_objects != 0) {
-        std::fprintf(stderr, "fuzz_snapshot_reader: %zd HDF5 objects left open after read_snapshot\n", open_objects);
-        std::abort();
+    check_nothing_open("read_snapshot");
+    try {
+        const auto c = spmhd::io::read_checkpoint<1, 1>(scratch());
+        (void)c;
+    } catch (const spmhd::io::h5::Error&) {
     }
+    check_nothing_open("read_checkpoint");
     return 0;
 }

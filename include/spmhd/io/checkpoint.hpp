@@ -105,13 +105,13 @@ Checkpoint<Dim, VDim> read_checkpoint(const std::string& path) {
         for (const auto& k : h5::attribute_names(c.id())) st.counters[k] = h5::read_scalar_attribute<double>(c.id(), k, where);
     }
     auto p = h5::open_group(g.id(), "Particles", path);
-    const auto fixed = h5::read_dataset<std::uint8_t>(p.id(), "fixed", where);
+    const auto fixed = h5::read_dataset<std::uint8_t>(p.id(), "fixed", where, {h5::Expect::any_rows, 1});
     const auto n = Eigen::Index(fixed.rows);
     ck.particles.resize(n);
     ck.particles.fixed = fixed.values;
     for_each_particle_array(ck.particles, [&](const char* name, auto& arr) {
-        const auto a = h5::read_dataset<double>(p.id(), name, where);
-        if (Eigen::Index(a.rows) != n || Eigen::Index(a.cols) != arr.cols())
+        const auto a = h5::read_dataset<double>(p.id(), name, where, {fixed.rows, std::size_t(arr.cols())});
+        if (Eigen::Index(a.cols) != arr.cols())
             throw h5::Error("spmhd::io: " + where + ": array '" + name + "' is " + std::to_string(a.rows) + " x " +
                             std::to_string(a.cols) + ", expected " + std::to_string(n) + " x " + std::to_string(arr.cols()));
         for (Eigen::Index i = 0; i < n; ++i)

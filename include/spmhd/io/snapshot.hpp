@@ -284,8 +284,10 @@ struct Snapshot {
 };
 
 /// Read and check a snapshot: refuses (h5::Error, naming the file and the problem) a missing, truncated or
-/// corrupt file (Fletcher-32 on the data, HDF5's metadata checksums on the headers), missing groups or fields, bad units, NumPart arrays not of 6 entries, and fields whose
-/// length differs from NumPart_ThisFile[0].
+/// corrupt file (Fletcher-32 on the data, HDF5's metadata checksums on the headers), a file in a format without
+/// metadata checksums (h5::check_format), missing groups or fields, bad units, attributes of the wrong type or size,
+/// NumPart arrays not of 6 entries, and fields that are not plain numbers, not N x 1 to 3 for N =
+/// NumPart_ThisFile[0], or not fully stored; each of these before any array is allocated.
 inline Snapshot read_snapshot(const std::string& path) {
     Snapshot s;
     s.path = path;
@@ -304,11 +306,12 @@ inline Snapshot read_snapshot(const std::string& path) {
         if (s.dim < 1 || s.dim > 3) throw h5::Error("spmhd::io: " + hw + ": Dimension = " + std::to_string(s.dim));
         s.vdim = h5::has_attribute(g.id(), "VectorComponents")
                      ? int(h5::read_scalar_attribute<std::int64_t>(g.id(), "VectorComponents", hw)) : 3;
+        if (s.vdim < 1 || s.vdim > 3) throw h5::Error("spmhd::io: " + hw + ": VectorComponents = " + std::to_string(s.vdim));
         if (h5::has_attribute(g.id(), "Step")) s.step = h5::read_scalar_attribute<std::int64_t>(g.id(), "Step", hw);
-        const auto box = h5::read_attribute<double>(g.id(), "BoxSize", hw);
+        const auto box = h5::read_attribute<double>(g.id(), "BoxSize", hw, 3);
         for (std::size_t k = 0; k < 3 && k < box.size(); ++k) s.box_size[k] = box[k];
         if (h5::has_attribute(g.id(), "BoxLo")) {
-            const auto lo = h5::read_attribute<double>(g.id(), "BoxLo", hw);
+            const auto lo = h5::read_attribute<double>(g.id(), "BoxLo", hw, 3);
             for (std::size_t k = 0; k < 3 && k < lo.size(); ++k) s.box_lo[k] = lo[k];
         }
         if (!std::isfinite(s.time)) throw h5::Error("spmhd::io: " + hw + ": Time is not finite");
@@ -325,20 +328,23 @@ inline Snapshot read_snapshot(const std::string& path) {
             throw h5::Error("spmhd::io: " + uw + ": " + e.what());
         }
     }
-    for (const char* grp : {"Parameters", "Code"}) {
-        if (!h5::exists(file.id(), grp)) continue;
-        auto g = h5::open_group(file.id(), grp, path);
-        auto& out = std::string(grp) == "Code" ? s.code : s.parameters;
-        for (const auto& a : h5::attribute_names(g.id())) out[a] = h5::read_string_attribute(g.id(), a, where + " /" + grp);
+    if (h5::exists(file.id(), "Parameters")) {  // every run parameter: names not known in advance
+        auto g = h5::open_group(file.id(), "Parameters", path);
+        for (const auto& a : h5::attribute_names(g.id()))
+            s.parameters[a] = h5::read_string_attribute(g.id(), a, where + " /Parameters");
+    }
+    if (h5::exists(file.id(), "Code")) {  // read by name: the attributes write_snapshot writes
+        auto g = h5::open_group(file.id(), "Code", path);
+        for (const char* a : {"Code", "Version", "Git revision", "Physics", "Kernel", "Equation of state"})
+            if (h5::has_attribute(g.id(), a)) s.code[a] = h5::read_string_attribute(g.id(), a, where + " /Code");
     }
     auto g = h5::open_group(file.id(), "PartType0", path);
-    for (const auto& name : h5::member_names(g.id())) {
-        auto a = h5::read_dataset<double>(g.id(), name, where + " /PartType0");
-        if (a.rows != s.n)
-            throw h5::Error("spmhd::io: " + where + " /PartType0/" + name + " has " + std::to_string(a.rows) +
-                            " rows, but NumPart_ThisFile[0] = " + std::to_string(s.n));
-        s.fields.emplace(name, std::move(a));
-    }
+    // every field has NumPart_ThisFile[0] rows and at most 3 columns, checked before anything is allocated
+    const h5::Expect shape{std::size_t(s.n), 3};
+    if (std::uint64_t(shape.rows) != s.n) throw h5::Error("spmhd::io: " + where + ": NumPart_ThisFile[0] is too large");
+    for (const auto& name : h5::member_names(g.id()))
+        s.fields.emplace(name, h5::read_dataset<double>(g.id(), name, where + " /PartType0 (NumPart_ThisFile[0] = " +
+                                                                          std::to_string(s.n) + ")", shape));
     for (const char* required : {"Coordinates", "Velocities", "Masses", "ParticleIDs", "Density", "InternalEnergy",
                                  "SmoothingLength"})
         s.field(required);

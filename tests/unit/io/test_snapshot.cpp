@@ -166,6 +166,36 @@ TEST_CASE("snapshot: truncated, corrupt and malformed files are refused by name"
         spit(bad, corrupt);
         CHECK_THROWS_WITH(spmhd::io::read_snapshot(bad), Catch::Contains("Units") && Catch::Contains("corrupt_metadata.hdf5"));
     }
+    SECTION("the HDF5 1.6 format (no metadata checksums) is refused before HDF5 parses it") {
+        // write_snapshot's file with the superblock version byte set to 0, and a file written by HDF5's defaults
+        auto old = bytes;
+        REQUIRE(old.size() > 8);
+        old[8] = 0;
+        const std::string bad = scratch("v0.hdf5");
+        spit(bad, old);
+        CHECK_THROWS_WITH(spmhd::io::read_snapshot(bad), Catch::Contains("v0.hdf5") && Catch::Contains("1.6 file format"));
+        const std::string plain = scratch("h5p_default.hdf5");
+        {
+            spmhd::io::h5::Handle f{H5Fcreate(plain.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose, "create"};
+            spmhd::io::h5::create_group(f.id(), "Header");
+        }
+        CHECK_THROWS_WITH(spmhd::io::read_snapshot(plain), Catch::Contains("superblock version 0"));
+        CHECK(H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL) == 0);
+    }
+    SECTION("a field of the wrong length is refused before it is read") {
+        // NumPart_ThisFile is checksummed: the mismatch is built through the API
+        const std::string bad = scratch("short.hdf5");
+        spmhd::io::write_snapshot(bad, sys);
+        {
+            spmhd::io::h5::Handle f{H5Fopen(bad.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose, "open"};
+            spmhd::io::h5::Handle g{H5Gopen2(f.id(), "PartType0", H5P_DEFAULT), H5Gclose, "group"};
+            REQUIRE(H5Ldelete(g.id(), "Masses", H5P_DEFAULT) >= 0);
+            const std::vector<double> three{1, 2, 3};
+            spmhd::io::h5::write_dataset(g.id(), "Masses", three.data(), 3, 1);
+        }
+        CHECK_THROWS_WITH(spmhd::io::read_snapshot(bad), Catch::Contains("Masses") && Catch::Contains("3 rows") &&
+                                                             Catch::Contains("expected"));
+    }
     SECTION("not HDF5 at all") {
         const std::string bad = scratch("text.hdf5");
         spit(bad, {'h', 'e', 'l', 'l', 'o'});
