@@ -208,7 +208,8 @@ public:
     void print_config(std::ostream& os) const {
         os << "# " << program_ << ": resolved configuration (defaults < checkpoint < --config < command line)\n";
         for (const auto& r : resolved()) {
-            if (r.name == "dry-run" || r.name == "config" || (r.value.empty() && r.name != "restart")) {
+            // an empty value given in a file or on the command line is printed: it may differ from the default
+            if (r.name == "dry-run" || r.name == "config" || (r.value.empty() && r.name != "restart" && r.source == "default")) {
                 if (r.name != "dry-run" && r.name != "config") os << "# " << r.name << " = (the driver's default)\n";
                 continue;
             }
@@ -353,8 +354,27 @@ private:
         try { std::stod(v, &used); numeric = used == v.size() && !v.empty() && v.find_first_not_of("0123456789+-.eE") == std::string::npos; }
         catch (const std::exception&) {}
         if (numeric && (opt == nullptr || opt->choices.empty() || name == "dim")) return v;
+        // a TOML basic string: quote, backslash and the control characters escaped (a string from a --config file
+        // may hold any of them)
         std::string q = "\"";
-        for (char c : v) { if (c == '"' || c == '\\') q += '\\'; q += c; }
+        for (char c : v) {
+            const auto u = static_cast<unsigned char>(c);
+            if (c == '"' || c == '\\') {
+                q += '\\';
+                q += c;
+            } else if (c == '\n') {
+                q += "\\n";
+            } else if (c == '\t') {
+                q += "\\t";
+            } else if (u < 0x20 || u == 0x7f) {
+                static constexpr char hex[] = "0123456789ABCDEF";
+                q += "\\u00";
+                q += hex[u >> 4];
+                q += hex[u & 15];
+            } else {
+                q += c;
+            }
+        }
         return q + "\"";
     }
 
