@@ -30,7 +30,7 @@ void BM_force_raw(benchmark::State& state) {
     auto& f = bench::fixture<HydroPhys>(static_cast<int>(state.range(0)), Layout::uniform);
     auto& ps = f.sys.particles();
     using K = HydroPhys::kernel_type;
-    const auto& list = f.sys.neighbour_list();
+    const spmhd::neighbours::CsrList list = f.sys.neighbour_list().flatten();
     const index_t n = ps.size();
     Eigen::ArrayXd pterm = ps.P / (ps.omega * ps.rho * ps.rho);
     Eigen::Array<double, Eigen::Dynamic, 3> acc(n, 3);

@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
 // bench_neighbours: the neighbour search of a step, in its parts: build the Morton tree (neighbours_build); find
 // the gather list r < R h_a cell by cell as the density pass does it, at fixed h (neighbours_query: candidates per
-// leaf, then per particle); complete it to the symmetric list (neighbours_symmetric).  Beside them, the plain
-// per-particle query of a uniform cell grid (neighbours_grid_query), the baseline.
+// leaf, then per particle); complete it to the symmetric list (neighbours_symmetric: the extra pairs that System
+// keeps beside the gather list, which it reads in place).  Beside them, the plain per-particle query of a uniform
+// cell grid (neighbours_grid_query), the baseline.
 #include "common/fixture.hpp"
 
 namespace {
@@ -38,13 +39,13 @@ void BM_neighbours(benchmark::State& state, Part part, Layout layout) {
         switch (part) {
         case Part::build: tree.build(box, ps.x); break;
         case Part::query: query(); break;
-        case Part::symmetric: spmhd::neighbours::symmetric_from_gather(gather, box, ps.x, ps.h, R, out, ws); break;
+        case Part::symmetric: spmhd::neighbours::extra_pairs(assembler, box, ps.x, ps.h, R, out, ws); break;
         case Part::grid_query: out = spmhd::neighbours::build_gather(grid, box, ps.x, ps.h, R); break;
         }
         benchmark::DoNotOptimize(out.index.data());
         benchmark::ClobberMemory();
     }
-    const double pairs = part == Part::symmetric ? double(out.pairs()) : double(gather.pairs());
+    const double pairs = part == Part::symmetric ? double(gather.pairs() + out.pairs()) : double(gather.pairs());
     bench::set_counters(state, double(ps.size()), pairs, part == Part::build ? 0 : 8);
 }
 

@@ -59,7 +59,8 @@ Real column_max(const Real* c, std::size_t n) noexcept {
 }
 }  // namespace detail
 
-/// Fill dv/dt, du/dt and the signal speed of every free particle from the symmetric list
+/// Fill dv/dt, du/dt and the signal speed of every free particle from the symmetric list (a neighbours::CsrList or
+/// neighbours::SymmetricList)
 /// (Price 2012, eqs. 35 and 37; Springel & Hernquist 2002):
 ///   dv_a/dt = -sum_b m_b [ P_a/(Omega_a rho_a^2) F_ab(h_a) + P_b/(Omega_b rho_b^2) F_ab(h_b) ] rhat_ab + terms,
 ///   du_a/dt =  P_a/(Omega_a rho_a^2) sum_b m_b (v_ab . rhat_ab) F_ab(h_a) + terms.
@@ -76,9 +77,9 @@ Real column_max(const Real* c, std::size_t n) noexcept {
 /// bitwise identical for any number of threads; the pair force is exactly antisymmetric, so linear and
 /// angular momentum are conserved to round-off.  The timestep signal speed is
 ///   v_sig,a = max_b [ max(c_a, c_b) + beta_dt max(0, -v_ab . rhat) ],  beta_dt = 2.
-template <class Phys, int Dim, int VDim, class Real>
+template <class Phys, int Dim, int VDim, class Real, class List>
 ForceStats compute_forces(const Phys& phys, const Box<Dim, Real>& box, ParticleData<Dim, VDim, Real>& ps,
-                          const neighbours::CsrList& list, const index_t* order = nullptr) {
+                          const List& list, const index_t* order = nullptr) {
     using K = typename Phys::kernel_type;
     constexpr Real R = Real(K::support);
     constexpr bool evolve_u = Phys::eos_type::evolves_energy;
@@ -96,6 +97,7 @@ ForceStats compute_forces(const Phys& phys, const Box<Dim, Real>& box, ParticleD
 #pragma omp parallel reduction(+ : npairs)
     {
     std::vector<Real> scratch;
+    std::vector<neighbours::list_index_t> nb_scratch;  // a's neighbours, where the list keeps them in parts
 #pragma omp for schedule(dynamic, 64)
     for (index_t slot = 0; slot < n; ++slot) {
         const index_t a = order ? order[slot] : slot;
@@ -147,8 +149,14 @@ ForceStats compute_forces(const Phys& phys, const Box<Dim, Real>& box, ParticleD
         // branches (every pair term is branch-free or if-converted) and no aggregates that escape, so the compiler
         // vectorises it (gathering the neighbour fields by index).  Pairs beyond both kernels (q >= R) and
         // coincident particles contribute exactly zero through F = 0 and 1/r := 0; `inside` masks v_sig and the count.
-        const auto* nb = list.begin(a);
         const std::size_t count = list.count(a);
+        const neighbours::list_index_t* nb;
+        if constexpr (requires { list.begin(a); }) {
+            nb = list.begin(a);
+        } else {  // neighbours::SymmetricList: gather(a), then extra(a), copied together
+            if (nb_scratch.size() < count) nb_scratch.resize(count);
+            nb = list.copy(a, nb_scratch.data());
+        }
         const std::size_t stride = (count + 7) / 8 * 8;
         if (scratch.size() < columns * stride) scratch.resize(columns * stride);
         Real* col[columns];

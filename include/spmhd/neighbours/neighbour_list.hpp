@@ -3,6 +3,7 @@
 #pragma once
 
 #include "spmhd/core/box.hpp"
+#include "spmhd/core/compiler.hpp"
 #include "spmhd/core/errors.hpp"
 #include "spmhd/core/uninitialised.hpp"
 #include "spmhd/neighbours/cell_grid.hpp"
@@ -285,22 +286,25 @@ inline CsrList merge(const CsrList& g, const CsrList& s) {
     return u;
 }
 
-/// The symmetric list |r_ab| < R max(h_a, h_b) from a gather list |r_ab| < R h_a built by the density pass, in
-/// which b is a neighbour of a iff r2_ab < R h_a R h_a with r2_ab = sum_k d_k^2 over the minimum-image components
-/// in order (hydro::compute_density's test, bitwise): sym(a) = gather(a), then the particles c with a in gather(c)
-/// but not c in gather(a) (r2 >= R h_a R h_a), in increasing c.  Only those few extra pairs are stored on the side:
-/// no transposed list.  Each thread handles a contiguous block of particles; the result is independent of the
+/// The pairs that complete a gather list |r_ab| < R h_a built by the density pass to the symmetric list
+/// |r_ab| < R max(h_a, h_b): extra(a) = the particles c with a in gather(c) but c not in gather(a), in increasing c.
+/// b is in gather(a) iff r2_ab < R h_a R h_a with r2_ab = sum_k d_k^2 over the minimum-image components in order
+/// (hydro::compute_density's test, bitwise), so c is in extra(a) iff r2_ca >= R h_a R h_a.  Only these few pairs are
+/// stored: no transposed list.  The test runs as one vectorised loop per particle (gathering the neighbours'
+/// positions and h); each thread handles a contiguous block of particles and the result is independent of the
 /// number of threads.  `g` is a CsrList or the density pass's CsrAssembler (read in place).
 template <class List, int Dim, class Real>
-void symmetric_from_gather(const List& g, const Box<Dim, Real>& box,
-                           const Eigen::Array<Real, Eigen::Dynamic, Dim>& x,
-                           const Eigen::Array<Real, Eigen::Dynamic, 1>& h, Real R, CsrList& out, ListWorkspace& ws) {
+void extra_pairs(const List& g, const Box<Dim, Real>& box, const Eigen::Array<Real, Eigen::Dynamic, Dim>& x,
+                 const Eigen::Array<Real, Eigen::Dynamic, 1>& h, Real R, CsrList& extra, ListWorkspace& ws) {
     const index_t n = g.particles();
     Real L[Dim], half_L[Dim];
     for (int k = 0; k < Dim; ++k) {
         L[k] = box.length(k);
         half_L[k] = box.periodic[k] ? Real(0.5) * L[k] : std::numeric_limits<Real>::infinity();
     }
+    const Real* xk[Dim];
+    for (int k = 0; k < Dim; ++k) xk[k] = x.col(k).data();
+    const Real* hb_all = h.data();
     int threads = 1;
 #pragma omp parallel
     {
@@ -316,36 +320,96 @@ void symmetric_from_gather(const List& g, const Box<Dim, Real>& box,
         }
         auto& mine = ws.extras[static_cast<std::size_t>(tid)];
         mine.clear();
+        std::vector<std::uint8_t> outside;  // per neighbour: 1 when a lies outside b's own kernel
         const index_t lo = n * tid / nt, hi = n * (tid + 1) / nt;
-        for (index_t a = lo; a < hi; ++a)
-            for (const list_index_t* it = g.begin(a); it != g.end(a); ++it) {
-                const index_t b = *it;
+        for (index_t a = lo; a < hi; ++a) {
+            const list_index_t* nb = g.begin(a);
+            const std::size_t count = g.count(a);
+            if (outside.size() < count) outside.resize(count);
+            std::uint8_t* out = outside.data();
+            Real xa[Dim];
+            for (int k = 0; k < Dim; ++k) xa[k] = xk[k][a];
+            SPMHD_IVDEP
+            for (std::size_t j = 0; j < count; ++j) {
+                const list_index_t b = nb[j];
                 Real r2 = 0;
                 for (int k = 0; k < Dim; ++k) {
-                    Real dk = x(b, k) - x(a, k);  // as b's own density pass saw it
+                    Real dk = xk[k][b] - xa[k];  // as b's own density pass saw it
                     dk = dk > half_L[k] ? dk - L[k] : (dk < -half_L[k] ? dk + L[k] : dk);
                     r2 += dk * dk;
                 }
-                const Real hb = h[b];
-                if (!(r2 < R * hb * R * hb)) mine.emplace_back(static_cast<list_index_t>(b), static_cast<list_index_t>(a));
+                const Real hb = hb_all[b];
+                out[j] = r2 < R * hb * R * hb ? 0 : 1;
             }
+            for (std::size_t j = 0; j < count; ++j)  // usually none
+                if (out[j]) mine.emplace_back(nb[j], static_cast<list_index_t>(a));
+        }
     }
-    // offsets: gather counts plus extras
-    out.offset.resize(static_cast<std::size_t>(n) + 1);
-    out.offset[0] = 0;
-    for (index_t a = 0; a < n; ++a) out.offset[static_cast<std::size_t>(a) + 1] = g.count(a);
+    extra.offset.assign(static_cast<std::size_t>(n) + 1, 0);
     for (int t = 0; t < threads; ++t)
-        for (const auto& e : ws.extras[static_cast<std::size_t>(t)]) ++out.offset[static_cast<std::size_t>(e.first) + 1];
-    for (std::size_t a = 1; a < out.offset.size(); ++a) out.offset[a] += out.offset[a - 1];
+        for (const auto& e : ws.extras[static_cast<std::size_t>(t)]) ++extra.offset[static_cast<std::size_t>(e.first) + 1];
+    for (std::size_t a = 1; a < extra.offset.size(); ++a) extra.offset[a] += extra.offset[a - 1];
+    extra.index.resize(extra.offset.back());
+    ws.fill.assign(extra.offset.begin(), extra.offset.end() - 1);
+    for (int t = 0; t < threads; ++t)  // in thread order, each in increasing a: extra(b) in increasing a
+        for (const auto& e : ws.extras[static_cast<std::size_t>(t)]) extra.index[ws.fill[e.first]++] = e.second;
+}
+
+namespace detail {
+/// out = g(a), then extra(a), for every a (g: a CsrList or CsrAssembler).
+template <class List>
+void concatenate(const List& g, const CsrList& extra, CsrList& out) {
+    const index_t n = g.particles();
+    out.offset.assign(static_cast<std::size_t>(n) + 1, 0);
+    for (index_t a = 0; a < n; ++a)
+        out.offset[static_cast<std::size_t>(a) + 1] = out.offset[static_cast<std::size_t>(a)] + g.count(a) + extra.count(a);
     out.index.resize(out.offset.back());
 #pragma omp parallel for schedule(static)
-    for (index_t a = 0; a < n; ++a)
-        std::copy(g.begin(a), g.end(a), out.index.begin() + static_cast<std::ptrdiff_t>(out.offset[static_cast<std::size_t>(a)]));
-    ws.fill.resize(static_cast<std::size_t>(n));
-    for (index_t a = 0; a < n; ++a)
-        ws.fill[static_cast<std::size_t>(a)] = out.offset[static_cast<std::size_t>(a)] + g.count(a);
-    for (int t = 0; t < threads; ++t)  // in thread order, each in increasing a: extras(b) in increasing a
-        for (const auto& e : ws.extras[static_cast<std::size_t>(t)]) out.index[ws.fill[e.first]++] = e.second;
+    for (index_t a = 0; a < n; ++a) {
+        list_index_t* o = std::copy(g.begin(a), g.end(a), out.index.data() + out.offset[static_cast<std::size_t>(a)]);
+        std::copy(extra.begin(a), extra.end(a), o);
+    }
+}
+}  // namespace detail
+
+/// A view of a symmetric list |r_ab| < R max(h_a, h_b) kept as two parts: the density pass's gather list (read in
+/// place, not copied) and the extra pairs that complete it (extra_pairs).  The neighbours of a are gather(a), then
+/// extra(a).  Valid while both parts live and are unchanged.
+struct SymmetricList {
+    const CsrAssembler* gather = nullptr;
+    const CsrList* extra = nullptr;
+
+    index_t particles() const noexcept { return gather->particles(); }
+    std::size_t count(index_t a) const noexcept { return gather->count(a) + extra->count(a); }
+    std::size_t pairs() const noexcept { return gather->pairs() + extra->pairs(); }
+    /// f(b) for every neighbour b of a, in the list's order.
+    template <class F>
+    void for_each(index_t a, F&& f) const {
+        for (const list_index_t* it = gather->begin(a); it != gather->end(a); ++it) f(index_t(*it));
+        for (const list_index_t* it = extra->begin(a); it != extra->end(a); ++it) f(index_t(*it));
+    }
+    /// Writes the neighbours of a, in order, to out (room for count(a)); returns out.
+    const list_index_t* copy(index_t a, list_index_t* out) const {
+        list_index_t* end = std::copy(gather->begin(a), gather->end(a), out);
+        std::copy(extra->begin(a), extra->end(a), end);
+        return out;
+    }
+    /// The same list as one CsrList.
+    CsrList flatten() const {
+        CsrList l;
+        detail::concatenate(*gather, *extra, l);
+        return l;
+    }
+};
+
+/// The symmetric list from the density pass's gather list as one CsrList: gather(a), then extra(a) (extra_pairs).
+template <class List, int Dim, class Real>
+void symmetric_from_gather(const List& g, const Box<Dim, Real>& box,
+                           const Eigen::Array<Real, Eigen::Dynamic, Dim>& x,
+                           const Eigen::Array<Real, Eigen::Dynamic, 1>& h, Real R, CsrList& out, ListWorkspace& ws) {
+    CsrList extra;
+    extra_pairs(g, box, x, h, R, extra, ws);
+    detail::concatenate(g, extra, out);
 }
 
 /// The symmetric list as the union of any list g with its transpose (for lists not built by the density pass).

@@ -77,7 +77,8 @@ public:
     const box_type& box() const noexcept { return box_; }
     Phys& physics() noexcept { return phys_; }
     const Phys& physics() const noexcept { return phys_; }
-    const neighbours::CsrList& neighbour_list() const noexcept { return list_; }
+    /// The symmetric list of the last density pass (a view of assembler_'s gather list and the extra pairs).
+    neighbours::SymmetricList neighbour_list() const noexcept { return {&assembler_, &extra_}; }
 
     real_type time() const noexcept { return t_; }
     void set_time(real_type t) noexcept { t_ = t; }
@@ -160,8 +161,8 @@ public:
     void compute_density_and_neighbours() {
         compute_density();
         detail::PhaseTimer timer(times_.neighbours);
-        neighbours::symmetric_from_gather(assembler_, box_, ps_.x, ps_.h, real_type(Phys::kernel_type::support), list_,
-                                          list_workspace_);
+        neighbours::extra_pairs(assembler_, box_, ps_.x, ps_.h, real_type(Phys::kernel_type::support), extra_,
+                                list_workspace_);
     }
 
     /// Density, equation of state, forces (and induction), timestep.  With nonideal::SuperTimestepping the force
@@ -181,7 +182,7 @@ public:
         }
         {
             detail::PhaseTimer timer(times_.force);
-            fstats_ = hydro::compute_forces(phys_, box_, ps_, list_, tree_.order());  // along the Morton curve
+            fstats_ = hydro::compute_forces(phys_, box_, ps_, neighbour_list(), tree_.order());  // along the Morton curve
         }
         detail::PhaseTimer timer(times_.update);
         dt_ = std::numeric_limits<real_type>::infinity();
@@ -233,17 +234,16 @@ public:
             if (!ps_.is_fixed(a)) {
                 const Vec<dim, real_type> xa = ps_.pos(a);
                 const real_type fa0 = real_type(1) / (ps_.omega[a] * ps_.rho[a] * ps_.rho[a]);
-                for (const auto* it = list_.begin(a); it != list_.end(a); ++it) {
-                    const index_t b = *it;
+                neighbour_list().for_each(a, [&](index_t b) {
                     Vec<dim, real_type> d = xa - ps_.pos(b);
                     box_.minimum_image(d);
                     const real_type r = d.norm();
-                    if (!(r < R * ps_.h[a] || r < R * ps_.h[b]) || !(r > 0)) continue;
+                    if (!(r < R * ps_.h[a] || r < R * ps_.h[b]) || !(r > 0)) return;
                     const real_type fa = kernel::dw_dr<K, dim>(r, ps_.h[a]) * fa0;
                     const real_type fb = kernel::dw_dr<K, dim>(r, ps_.h[b]) / (ps_.omega[b] * ps_.rho[b] * ps_.rho[b]);
                     dB += nonideal::induction_pair<dim>(Vec<dim, real_type>(d / r), ps_.m[b], fa, fb, Da,
                                                         Vec<3, real_type>(D_diff_.row(b).transpose().matrix()));
-                }
+                });
             }
             dBevol.row(a) = dB.transpose().array();
             du[a] = evolve_u && !ps_.is_fixed(a)
@@ -394,19 +394,18 @@ private:
             const Vec<dim, real_type> xa = ps_.pos(a);
             const Vec<3, real_type> Ba = ps_.B.row(a).transpose().matrix();
             Vec<3, real_type> J = Vec<3, real_type>::Zero();
-            for (const auto* it = list_.begin(a); it != list_.end(a); ++it) {
-                const index_t b = *it;
+            neighbour_list().for_each(a, [&](index_t b) {
                 Vec<dim, real_type> d = xa - ps_.pos(b);
                 box_.minimum_image(d);
                 const real_type r = d.norm();
-                if (!(r > 0)) continue;
+                if (!(r > 0)) return;
                 const real_type F = kernel::dw_dr<K, dim>(r, ps_.h[a]);
-                if (F == 0) continue;
+                if (F == 0) return;
                 Vec<3, real_type> r3 = Vec<3, real_type>::Zero();
                 r3.template head<dim>() = d / r;
                 const Vec<3, real_type> B_ab = Ba - ps_.B.row(b).transpose().matrix();
                 J += (ps_.m[b] * F) * B_ab.cross(r3);
-            }
+            });
             J /= ps_.omega[a] * ps_.rho[a];
             const real_type Bn = Ba.norm();
             const Vec<3, real_type> Bhat = Bn > 0 ? Vec<3, real_type>(Ba / Bn) : Vec<3, real_type>::Zero();
@@ -455,7 +454,7 @@ private:
     box_type box_;
     particles_type ps_;
     neighbours::Tree<dim, real_type> tree_;  ///< Morton-ordered tree of the density pass (its leaves are the groups)
-    neighbours::CsrList list_;    ///< symmetric list of the last compute_density_and_neighbours()
+    neighbours::CsrList extra_;   ///< the pairs completing assembler_'s gather list to the symmetric list
     neighbours::CsrAssembler assembler_;        ///< the last density pass's gather list |r_ab| < R h_a (its buffers)
     neighbours::ListWorkspace list_workspace_;  ///< scratch of the symmetric list, kept between steps
     hydro::DensityStats dstats_;

@@ -81,6 +81,15 @@ void check(bool periodic, bool clustered) {
     CHECK(sym.pairs() == sym_exact.pairs());  // no duplicates
     spmhd::neighbours::symmetric_from_gather(gather, box, ps.x, ps.h, R, sym, ws);  // reused workspace
     CHECK(pairs<Dim>(sym) == pairs<Dim>(sym_exact));
+    // as System keeps it: the assembler's gather list read in place plus the extra pairs
+    spmhd::neighbours::CsrAssembler assembler;
+    spmhd::neighbours::CsrList extra;
+    spmhd::hydro::compute_density<K>(box, ps, tree, 1.2, 1e-8, 60, false, nullptr, &assembler);
+    spmhd::neighbours::extra_pairs(assembler, box, ps.x, ps.h, R, extra, ws);
+    const spmhd::neighbours::SymmetricList view{&assembler, &extra};
+    const auto flat = view.flatten();
+    CHECK(pairs<Dim>(flat) == pairs<Dim>(sym_exact));
+    CHECK(view.pairs() == sym_exact.pairs());
 
     // (1) a query box around each leaf returns every particle within the radius of every point of it
     std::size_t missing = 0;
