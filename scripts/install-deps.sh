@@ -4,10 +4,12 @@
 # Runs as root, or through sudo when not root. Safe to run repeatedly.
 set -euo pipefail
 
+# libclang-rt-dev: clang's sanitizer and libFuzzer runtimes (libclang-rt-14-dev; only recommended by clang, and
+# recommends are not installed below), for the sanitizer and fuzzing legs of .ci/run;
 # libhdf5-dev: snapshots and checkpoints (optional component, on when found); libtomlplusplus-dev: --config files;
 # python3-h5py, python3-yt: the snapshot tests and tools/; python3-numpy, python3-matplotlib: tools/ figures;
 # splash: SPH visualisation (Debian's build reads CSV/ASCII, not HDF5)
-packages=(cmake make g++ clang libomp-dev libeigen3-dev catch2 libbenchmark-dev
+packages=(cmake make g++ clang libclang-rt-dev libomp-dev libeigen3-dev catch2 libbenchmark-dev
           libhdf5-dev libtomlplusplus-dev python3-numpy python3-matplotlib python3-h5py python3-yt splash)
 
 if ! command -v dpkg-query >/dev/null 2>&1 || ! command -v apt-get >/dev/null 2>&1; then
