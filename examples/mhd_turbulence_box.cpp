@@ -56,6 +56,7 @@ void run(const cli::Parser& args) {
             ps.B(a, k) = B0 * ((k == 0 ? 1.0 : 0.0) + f[k]);
         }
     }
+    if (args.str("order") == "morton") spmhd::setup::sort_along_morton_curve(ps, box);  // neighbours close in memory
     spmhd::System<Physics> sys(phys, box, std::move(ps));
     const std::string dir = cli::prepare_output(args.str("out"));
     sys.reset_phase_times();
@@ -86,6 +87,8 @@ int main(int argc, char** argv) {
         .option("mach", "0.5", "rms Mach number of the initial flow")
         .option("beta", "10", "plasma beta 2P/B0^2 of the uniform field component")
         .option("jitter", "0.05", "random displacement of the lattice, in units of the spacing")
+        .option("order", "morton", "memory order of the particles: along the tree's Morton curve, or lattice order",
+                {"morton", "lattice"})
         .option("out", "out/mhd_turbulence_box", "output directory (created if missing)");
     return cli::run_main(args, [&] {
         if (!args.parse(argc, argv)) return;

@@ -63,7 +63,8 @@ enum class Layout { uniform, clustered };
 ///   clustered: half the particles on a lattice over the whole box, half on a lattice in the cube of side 0.1 at
 ///              the box centre (1000:1 density contrast, the same mass per particle).
 /// v = 0.1 (sin 2 pi y, sin 2 pi z, sin 2 pi x) + jitter of 0.01;  B = (1, 0.5 sin 2 pi x, 0.5 cos 2 pi y) B0 with
-/// beta = 2P/B^2 ~ 10 (B is ignored by the hydro solver).  The System's constructor computes the first rates.
+/// beta = 2P/B^2 ~ 10 (B is ignored by the hydro solver).  The particles are stored along the Morton curve
+/// (setup::sort_along_morton_curve).  The System's constructor computes the first rates.
 template <class Phys>
 spmhd::System<Phys> make_system(int nx, Layout layout) {
     using Sys = spmhd::System<Phys>;
@@ -103,6 +104,7 @@ spmhd::System<Phys> make_system(int nx, Layout layout) {
         ps.B(a, 1) = 0.5 * B0 * std::sin(two_pi * x);
         ps.B(a, 2) = 0.5 * B0 * std::cos(two_pi * y);
     }
+    spmhd::setup::sort_along_morton_curve(ps, box);  // memory order along the Morton curve (neighbours close in memory)
     return Sys(phys, box, std::move(ps));
 }
 

@@ -7,3 +7,4 @@
 #include "spmhd/setup/shock_tube.hpp"
 #include "spmhd/setup/orszag_tang.hpp"
 #include "spmhd/setup/current_loop.hpp"
+#include "spmhd/setup/morton_order.hpp"

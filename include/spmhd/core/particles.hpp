@@ -5,6 +5,8 @@
 #include "spmhd/core/types.hpp"
 
 #include <cstdint>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace spmhd {
@@ -94,6 +96,26 @@ struct ParticleData {
             ch.tail(k).setZero(); J.bottomRows(k).setZero(); D.bottomRows(k).setZero(); eta.tail(k).setZero();
         }
         fixed.resize(static_cast<std::size_t>(n), 0);
+    }
+
+    /// Reorder every field: particle j becomes the particle order[j] was (order: a permutation of 0 .. size()-1).
+    void permute(const index_t* order) {
+        const index_t n = size();
+        auto move_rows = [&](auto& col) {
+            using Col = std::remove_reference_t<decltype(col)>;
+            Col out(col.rows(), col.cols());
+            for (index_t j = 0; j < n; ++j) out.row(j) = col.row(order[j]);
+            col = std::move(out);
+        };
+        move_rows(x); move_rows(v); move_rows(m); move_rows(h); move_rows(u); move_rows(alpha);
+        move_rows(rho); move_rows(omega); move_rows(P); move_rows(cs); move_rows(divv); move_rows(shear2);
+        move_rows(a); move_rows(du); move_rows(vsig); move_rows(switch_sum); move_rows(divv_prev); move_rows(w_self);
+        move_rows(Bevol); move_rows(alphaB); move_rows(B); move_rows(dBevol); move_rows(divB); move_rows(gradB);
+        move_rows(psi); move_rows(euler_alpha); move_rows(euler_beta); move_rows(dpsi); move_rows(ch); move_rows(J);
+        move_rows(D); move_rows(eta);
+        std::vector<std::uint8_t> f(fixed.size());
+        for (index_t j = 0; j < n; ++j) f[static_cast<std::size_t>(j)] = fixed[static_cast<std::size_t>(order[j])];
+        fixed = std::move(f);
     }
 
     /// Position of particle a as a fixed-size vector.
