@@ -139,7 +139,7 @@ inline void check_format(const std::string& path) {
     std::uint64_t eof = 0;
     for (int b = 7; b >= 0; --b) eof = (eof << 8) | sb[28 + b];
     if (eof > file_size)
-        throw Error("spmhd::io: '" + path + "' is truncated: its superblock records " + std::to_string(eof) +
+        throw Error("spmhd::io: '" + path + "' is truncated or corrupt: its superblock records " + std::to_string(eof) +
                     " bytes, the file has " + std::to_string(file_size));
 }
 
