@@ -48,14 +48,24 @@ public:
         // Morton keys, radix-sorted (stable, so equal keys keep index order: deterministic)
         keys_.resize(static_cast<std::size_t>(n));
         index_.resize(static_cast<std::size_t>(n));
-        for (index_t i = 0; i < n; ++i) {
-            keys_[static_cast<std::size_t>(i)] = key(x, i);
-            index_[static_cast<std::size_t>(i)] = i;
+        auto fill_keys = [&] {
+#pragma omp parallel for schedule(static)
+            for (index_t i = 0; i < n; ++i) {
+                keys_[static_cast<std::size_t>(i)] = key(x, i);
+                index_[static_cast<std::size_t>(i)] = i;
+            }
+        };
+        fill_keys();
+        // Particles stored along the curve (setup::sort_along_morton_curve) stay nearly sorted as they move: then an
+        // insertion sort, O(N + displacements), replaces the 8 radix passes; both are stable, so the order is the same.
+        if (!insertion_sort(8 * keys_.size())) {
+            fill_keys();
+            radix_sort();
         }
-        radix_sort();
         for (int k = 0; k < Dim; ++k) {
             auto& xk = sorted_x_[static_cast<std::size_t>(k)];
             xk.resize(static_cast<std::size_t>(n));
+#pragma omp parallel for schedule(static)
             for (std::size_t j = 0; j < xk.size(); ++j) xk[j] = x(index_[j], k);
         }
         nodes_.clear();
@@ -134,6 +144,27 @@ private:
             for (int b = 0; b < bits; ++b) k |= ((c >> b) & 1u) << (Dim * b + d);  // interleave: bit b of d
         }
         return k;
+    }
+
+    /// Stable insertion sort of (keys_, index_) by key that gives up (returns false, the arrays partly sorted)
+    /// once more than `budget` elements have been moved.
+    bool insertion_sort(std::size_t budget) {
+        std::size_t moved = 0;
+        for (std::size_t i = 1; i < keys_.size(); ++i) {
+            const std::uint64_t k = keys_[i];
+            if (!(k < keys_[i - 1])) continue;
+            const index_t id = index_[i];
+            std::size_t j = i;
+            for (; j > 0 && k < keys_[j - 1]; --j) {
+                keys_[j] = keys_[j - 1];
+                index_[j] = index_[j - 1];
+            }
+            keys_[j] = k;
+            index_[j] = id;
+            moved += i - j;
+            if (moved > budget) return false;
+        }
+        return true;
     }
 
     /// LSD radix sort of (keys_, index_) by key, 8 bits a pass over the Dim * bits key bits.

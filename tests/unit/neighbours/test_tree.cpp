@@ -127,3 +127,27 @@ TEMPLATE_TEST_CASE_SIG("the Morton tree's leaves and lists equal brute force", "
     SECTION("clustered 1000:1, open") { check<Dim>(false, true); }
     SECTION("clustered 1000:1, periodic") { check<Dim>(true, true); }
 }
+
+TEST_CASE("Tree: nearly sorted input (insertion sort) gives the slot order of the radix sort", "[neighbours][tree]") {
+    const auto box = spmhd::Box<3>::fully_periodic(spmhd::Vec<3>::Zero(), spmhd::Vec<3>::Ones());
+    auto ps = make_cloud<3>(3000, true, 17);
+    spmhd::neighbours::Tree<3> radix;  // random order: far too many moves for the insertion sort, so radix passes
+    radix.build(box, ps.x);
+    spmhd::ParticleData<3, 3> sorted = ps;
+    sorted.permute(radix.order());
+    // a few particles out of place (as after a step): swap 30 random pairs of neighbours along the curve
+    std::mt19937_64 rng(3);
+    std::uniform_int_distribution<spmhd::index_t> pick(0, sorted.size() - 40);
+    std::vector<spmhd::index_t> where(static_cast<std::size_t>(sorted.size()));
+    for (spmhd::index_t j = 0; j < sorted.size(); ++j) where[static_cast<std::size_t>(j)] = j;
+    for (int s = 0; s < 30; ++s) {
+        const spmhd::index_t i = pick(rng), j = i + 1 + pick(rng) % 37;
+        std::swap(where[static_cast<std::size_t>(i)], where[static_cast<std::size_t>(j)]);
+    }
+    sorted.permute(where.data());
+    spmhd::neighbours::Tree<3> nearly;
+    nearly.build(box, sorted.x);
+    for (std::size_t j = 0; j < static_cast<std::size_t>(ps.size()); ++j)
+        for (int k = 0; k < 3; ++k) REQUIRE(nearly.sorted_x(k)[j] == radix.sorted_x(k)[j]);
+    REQUIRE(nearly.cell_count() == radix.cell_count());
+}
