@@ -108,15 +108,21 @@ public:
         if (solve_fixed)
             for (index_t a = 0; a < n; ++a)
                 if (ps_.is_fixed(a)) ps_.divv[a] = 0, ps_.shear2[a] = 0;
+        index_t bad = n;  // the first particle with a negative or NaN u (min over threads: the same for any count)
+#pragma omp parallel for schedule(static) reduction(min : bad)
         for (index_t a = 0; a < n; ++a) {
-            if (Phys::eos_type::evolves_energy && !(ps_.u[a] >= 0))  // e.g. after the predictor half kick
-                throw PhysicsError(detail::cat("spmhd::System: particle ", a, " has internal energy u = ", ps_.u[a],
-                                               " at t = ", t_, " (negative or NaN) before the equation of state; "
-                                               "reduce the timestep or add dissipation"));
+            if (Phys::eos_type::evolves_energy && !(ps_.u[a] >= 0)) {  // e.g. after the predictor half kick
+                bad = std::min(bad, a);
+                continue;
+            }
             const auto th = phys_.eos.evaluate(ps_.rho[a], ps_.u[a]);
             ps_.P[a] = th.P;
             ps_.cs[a] = th.cs;
         }
+        if (bad < n)
+            throw PhysicsError(detail::cat("spmhd::System: particle ", bad, " has internal energy u = ", ps_.u[bad],
+                                           " at t = ", t_, " (negative or NaN) before the equation of state; "
+                                           "reduce the timestep or add dissipation"));
         if constexpr (Phys::euler_potentials) {
             euler_field();
         } else if constexpr (Phys::magnetic) {
@@ -132,6 +138,7 @@ public:
         if constexpr (k == divb::Kind::dedner || k == divb::Kind::constrained || k == divb::Kind::constrained_varspeed) {
             const index_t n = ps_.size();
             real_type cmax = 0;
+#pragma omp parallel for schedule(static) reduction(max : cmax)
             for (index_t a = 0; a < n; ++a) {
                 real_type over = 1;
                 if constexpr (requires { phys_.divb().overclean; }) over = real_type(phys_.divb().overclean);
@@ -185,20 +192,28 @@ public:
             fstats_ = hydro::compute_forces(phys_, box_, ps_, neighbour_list(), tree_.order());  // along the Morton curve
         }
         detail::PhaseTimer timer(times_.update);
-        dt_ = std::numeric_limits<real_type>::infinity();
+        // min is exact, so the reduction gives the same dt for any number of threads; `bad` the first bad particle
+        real_type dt = std::numeric_limits<real_type>::infinity();
+        index_t bad = n;
+#pragma omp parallel for schedule(static) reduction(min : dt, bad)
         for (index_t a = 0; a < n; ++a) {
             if (ps_.is_fixed(a)) continue;
             const real_type acc = ps_.a.row(a).matrix().norm();
             if (!std::isfinite(acc) || !std::isfinite(ps_.du[a]) || !ps_.dBevol.row(a).allFinite() ||
-                !std::isfinite(ps_.dpsi[a]) || !std::isfinite(ps_.vsig[a]))
-                throw PhysicsError(detail::cat("spmhd::System: particle ", a, " has a non-finite rate (|a| = ", acc,
-                                               ", du/dt = ", ps_.du[a], ", dpsi/dt = ", ps_.dpsi[a], ", v_sig = ",
-                                               ps_.vsig[a], ") at t = ", t_));
+                !std::isfinite(ps_.dpsi[a]) || !std::isfinite(ps_.vsig[a])) {
+                bad = std::min(bad, a);
+                continue;
+            }
             const real_type dtc = real_type(phys_.courant) * ps_.h[a] / ps_.vsig[a];
             const real_type dtf = acc > 0 ? real_type(phys_.force_factor) * std::sqrt(ps_.h[a] / acc)
                                           : std::numeric_limits<real_type>::infinity();
-            dt_ = std::min({dt_, dtc, dtf});
+            dt = std::min({dt, dtc, dtf});
         }
+        if (bad < n)
+            throw PhysicsError(detail::cat("spmhd::System: particle ", bad, " has a non-finite rate (|a| = ",
+                                           ps_.a.row(bad).matrix().norm(), ", du/dt = ", ps_.du[bad], ", dpsi/dt = ",
+                                           ps_.dpsi[bad], ", v_sig = ", ps_.vsig[bad], ") at t = ", t_));
+        dt_ = dt;
         // explicit non-ideal limit dt < C h^2 / eta (Wurster, Price & Ayliffe 2014); Hall only with super-timestepping
         if constexpr (Phys::nonideal) dt_ = std::min(dt_, nonideal_limit(ps_.eta));
         if (!(dt_ > 0)) throw PhysicsError(detail::cat("spmhd::System: the timestep collapsed to ", dt_, " at t = ", t_));
@@ -293,14 +308,17 @@ public:
     /// Throws PhysicsError naming the first particle with a negative or non-finite u, or non-finite x or v.
     void check_state() const {
         const index_t n = ps_.size();
-        for (index_t a = 0; a < n; ++a) {
-            if (Phys::eos_type::evolves_energy && !(ps_.u[a] >= 0))
-                throw PhysicsError(detail::cat("spmhd::System: particle ", a, " has internal energy u = ", ps_.u[a],
-                                               " at t = ", t_, " (negative or NaN); reduce the timestep or add dissipation"));
-            if (!ps_.x.row(a).allFinite() || !ps_.v.row(a).allFinite() || !ps_.Bevol.row(a).allFinite() ||
-                !std::isfinite(ps_.psi[a]))
-                throw PhysicsError(detail::cat("spmhd::System: particle ", a, " has a non-finite position, velocity or magnetic field at t = ", t_));
-        }
+        index_t bad = n;  // the first bad particle, for any number of threads
+#pragma omp parallel for schedule(static) reduction(min : bad)
+        for (index_t a = 0; a < n; ++a)
+            if ((Phys::eos_type::evolves_energy && !(ps_.u[a] >= 0)) || !ps_.x.row(a).allFinite() ||
+                !ps_.v.row(a).allFinite() || !ps_.Bevol.row(a).allFinite() || !std::isfinite(ps_.psi[a]))
+                bad = std::min(bad, a);
+        if (bad == n) return;
+        if (Phys::eos_type::evolves_energy && !(ps_.u[bad] >= 0))
+            throw PhysicsError(detail::cat("spmhd::System: particle ", bad, " has internal energy u = ", ps_.u[bad],
+                                           " at t = ", t_, " (negative or NaN); reduce the timestep or add dissipation"));
+        throw PhysicsError(detail::cat("spmhd::System: particle ", bad, " has a non-finite position, velocity or magnetic field at t = ", t_));
     }
 
 private:
