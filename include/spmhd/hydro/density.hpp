@@ -216,6 +216,7 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
         // per OS thread, kept between calls (no allocation in a steady state)
         thread_local detail::Candidates<Dim, Real> group, own;
         neighbours::CsrAssembler::Buffer* out = lists ? &assemble.thread_buffer() : nullptr;
+        neighbours::CsrAssembler::Tags* tags = lists ? &assemble.thread_tags() : nullptr;
 #pragma omp for schedule(dynamic, 4)
         for (index_t cell = 0; cell < ncells; ++cell) {
             const std::size_t first = grid.cell_begin(cell), last = grid.cell_end(cell);
@@ -248,13 +249,24 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
                     neighbours::list_index_t* o = out->data() + begin;
                     simd::mask_less(c->r2.data(), R * h * R * h, nc, c->mask.data());
                     std::size_t kept = simd::compress(c->index.data(), nc, c->mask.data(), o);
+                    Real* r2_kept = c->gap2.data();  // (collect_candidates' scratch, free here)
+                    simd::compress(c->r2.data(), nc, c->mask.data(), r2_kept);
                     // the particle itself is the candidate at r = 0: removed, keeping the order
                     neighbours::list_index_t* self = std::find(o, o + kept, static_cast<neighbours::list_index_t>(a));
                     if (self != o + kept) {
+                        const std::size_t s = static_cast<std::size_t>(self - o);
                         std::copy(self + 1, o + kept, self);
+                        std::copy(r2_kept + s + 1, r2_kept + kept, r2_kept + s);
                         --kept;
                     }
                     out->resize(begin + kept);
+                    // tags for neighbours::extra_pairs: q8 = floor(256 r^2/(R h)^2) < 256
+                    tags->resize(begin + kept);
+                    std::uint8_t* tg = tags->data() + begin;
+                    const Real to_q8 = Real(256) / (R * h * R * h);
+#pragma omp simd
+                    for (std::size_t k = 0; k < kept; ++k)
+                        tg[k] = static_cast<std::uint8_t>(std::min(Real(255), r2_kept[k] * to_q8));
                     assemble.record(a, begin, kept);
                 };
                 auto squared_distances = [&] {

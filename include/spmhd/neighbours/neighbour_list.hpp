@@ -74,13 +74,33 @@ public:
         threads = omp_get_max_threads();
 #endif
         if (buffers_.size() < static_cast<std::size_t>(threads)) buffers_.resize(static_cast<std::size_t>(threads));
+        if (tags_.size() < static_cast<std::size_t>(threads)) tags_.resize(static_cast<std::size_t>(threads));
         for (auto& b : buffers_) b.clear();
+        for (auto& t : tags_) t.clear();
         where_.resize(static_cast<std::size_t>(n));  // every particle records its slot once, so no clearing
     }
     /// One thread's buffer: resize() leaves new entries unwritten.
     using Buffer = uninitialised_vector<list_index_t>;
     /// The calling thread's buffer (inside the parallel region).
     Buffer& thread_buffer() { return buffers_[static_cast<std::size_t>(thread())]; }
+    /// Optional per-pair tags beside the indices (the same positions in the calling thread's tag buffer): the density
+    /// pass writes q8 = floor(256 r_ab^2 / (R h_a)^2), which lets extra_pairs skip the pairs that are surely inside
+    /// the neighbour's kernel.
+    using Tags = uninitialised_vector<std::uint8_t>;
+    Tags& thread_tags() { return tags_[static_cast<std::size_t>(thread())]; }
+    /// True when every pair has its tag.
+    bool tagged() const noexcept {
+        bool any = false;
+        for (std::size_t t = 0; t < buffers_.size(); ++t) {
+            if (t >= tags_.size() || tags_[t].size() != buffers_[t].size()) return false;
+            any = any || !buffers_[t].empty();
+        }
+        return any;
+    }
+    const std::uint8_t* tags(index_t a) const noexcept {
+        const Slot& s = where_[static_cast<std::size_t>(a)];
+        return tags_[static_cast<std::size_t>(s.thread)].data() + s.first;
+    }
     /// Particle a's neighbours are thread_buffer()[first, first + count) of the calling thread.
     void record(index_t a, std::size_t first, std::size_t count) {
         where_[static_cast<std::size_t>(a)] = Slot{static_cast<std::uint32_t>(thread()), static_cast<std::uint32_t>(count), first};
@@ -129,6 +149,7 @@ private:
 #endif
     }
     std::vector<Buffer> buffers_;
+    std::vector<Tags> tags_;
     std::vector<Slot> where_;
 };
 
@@ -290,9 +311,10 @@ inline CsrList merge(const CsrList& g, const CsrList& s) {
 /// |r_ab| < R max(h_a, h_b): extra(a) = the particles c with a in gather(c) but c not in gather(a), in increasing c.
 /// b is in gather(a) iff r2_ab < R h_a R h_a with r2_ab = sum_k d_k^2 over the minimum-image components in order
 /// (hydro::compute_density's test, bitwise), so c is in extra(a) iff r2_ca >= R h_a R h_a.  Only these few pairs are
-/// stored: no transposed list.  The test runs as one vectorised loop per particle (gathering the neighbours'
-/// positions and h); each thread handles a contiguous block of particles and the result is independent of the
-/// number of threads.  `g` is a CsrList or the density pass's CsrAssembler (read in place).
+/// stored: no transposed list.  The test runs as one vectorised loop per particle; where the density pass tagged each
+/// pair with its quantised r^2/(R h_a)^2 (CsrAssembler::tagged), only h_b is gathered and the exact test (positions
+/// gathered) runs for the few pairs that the tag cannot decide.  Each thread handles a contiguous block of particles
+/// and the result is independent of the number of threads.  `g` is a CsrList or the density pass's CsrAssembler.
 template <class List, int Dim, class Real>
 void extra_pairs(const List& g, const Box<Dim, Real>& box, const Eigen::Array<Real, Eigen::Dynamic, Dim>& x,
                  const Eigen::Array<Real, Eigen::Dynamic, 1>& h, Real R, CsrList& extra, ListWorkspace& ws) {
@@ -305,6 +327,12 @@ void extra_pairs(const List& g, const Box<Dim, Real>& box, const Eigen::Array<Re
     const Real* xk[Dim];
     for (int k = 0; k < Dim; ++k) xk[k] = x.col(k).data();
     const Real* hb_all = h.data();
+    bool tagged = false;
+    if constexpr (requires { g.tagged(); }) tagged = g.tagged();
+    auto tags_of = [&](index_t a) -> const std::uint8_t* {
+        if constexpr (requires { g.tags(a); }) return g.tags(a);
+        else return nullptr;
+    };
     int threads = 1;
 #pragma omp parallel
     {
@@ -329,20 +357,34 @@ void extra_pairs(const List& g, const Box<Dim, Real>& box, const Eigen::Array<Re
             std::uint8_t* out = outside.data();
             Real xa[Dim];
             for (int k = 0; k < Dim; ++k) xa[k] = xk[k][a];
-            SPMHD_IVDEP
-            for (std::size_t j = 0; j < count; ++j) {
-                const list_index_t b = nb[j];
+            auto outside_b = [&](list_index_t b) {  // the exact test: r2_ab as b's own density pass saw it
                 Real r2 = 0;
                 for (int k = 0; k < Dim; ++k) {
-                    Real dk = xk[k][b] - xa[k];  // as b's own density pass saw it
+                    Real dk = xk[k][b] - xa[k];
                     dk = dk > half_L[k] ? dk - L[k] : (dk < -half_L[k] ? dk + L[k] : dk);
                     r2 += dk * dk;
                 }
                 const Real hb = hb_all[b];
-                out[j] = r2 < R * hb * R * hb ? 0 : 1;
+                return !(r2 < R * hb * R * hb);
+            };
+            if (tagged) {
+                // r2_ab < (q8 + 1)/256 (R h_a)^2 (widened by 1e-9 against rounding): when that bound is below
+                // (R h_b)^2, a is surely inside b's kernel and the exact test (positions gathered) is skipped
+                const std::uint8_t* q8 = tags_of(a);
+                const Real bound = R * hb_all[a] * R * hb_all[a] * (Real(1) + Real(1e-9)) / Real(256);
+                SPMHD_IVDEP
+                for (std::size_t j = 0; j < count; ++j) {
+                    const Real hb = hb_all[nb[j]];
+                    out[j] = (Real(q8[j]) + Real(1)) * bound < R * hb * R * hb ? 0 : 1;
+                }
+                for (std::size_t j = 0; j < count; ++j)  // a few per cent of the pairs
+                    if (out[j] && outside_b(nb[j])) mine.emplace_back(nb[j], static_cast<list_index_t>(a));
+            } else {
+                SPMHD_IVDEP
+                for (std::size_t j = 0; j < count; ++j) out[j] = outside_b(nb[j]) ? 1 : 0;
+                for (std::size_t j = 0; j < count; ++j)  // usually none
+                    if (out[j]) mine.emplace_back(nb[j], static_cast<list_index_t>(a));
             }
-            for (std::size_t j = 0; j < count; ++j)  // usually none
-                if (out[j]) mine.emplace_back(nb[j], static_cast<list_index_t>(a));
         }
     }
     extra.offset.assign(static_cast<std::size_t>(n) + 1, 0);
