@@ -22,8 +22,8 @@ namespace spmhd::neighbours {
 /// uniform ones do.  Periodic directions are ghost-free: node distances use the minimum image of the centres, and
 /// the caller takes the minimum image of each separation (for_each_cell reports every periodic direction as
 /// `full`, with shift 0), which is valid while radii stay below half the box.
-/// The interface used by the density pass is the CellGrid's: cell_count/cell_begin/cell_end (here the leaves),
-/// index_of, sorted_x and for_each_cell.
+/// The density pass (hydro::compute_density) uses cell_count/cell_begin/cell_end (the leaves, its groups), index_of,
+/// order, sorted_x and for_each_cell.
 template <int Dim, class Real = double>
 class Tree {
 public:
