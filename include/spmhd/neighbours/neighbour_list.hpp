@@ -170,6 +170,46 @@ void check_periodic_reach(const Box<Dim, Real>& box, Real radius) {
                                      " in direction " + std::to_string(k) +
                                      " (minimum image); use a wider box or more particles");
 }
+
+/// No per-thread scratch (for fill_in_blocks).
+struct NoScratch {};
+
+/// Fills `list` with n particles' neighbours in one parallel pass: each thread takes a contiguous block of particles
+/// and, in increasing a, calls fill(a, out, scratch) to append the neighbours of a to its own buffer `out` (`scratch`:
+/// the thread's own copy of the argument); the blocks are then concatenated, so the list does not depend on the
+/// number of threads.
+template <class Scratch, class Fill>
+void fill_in_blocks(index_t n, const Scratch& scratch, CsrList& list, Fill&& fill) {
+    list.offset.assign(static_cast<std::size_t>(n) + 1, 0);
+    std::vector<std::vector<list_index_t>> blocks;
+    std::vector<index_t> block_first;
+#pragma omp parallel
+    {
+#ifdef _OPENMP
+        const int nt = omp_get_num_threads(), tid = omp_get_thread_num();
+#else
+        const int nt = 1, tid = 0;
+#endif
+#pragma omp single
+        {
+            blocks.resize(static_cast<std::size_t>(nt));
+            block_first.resize(static_cast<std::size_t>(nt) + 1);
+            for (int t = 0; t <= nt; ++t) block_first[static_cast<std::size_t>(t)] = n * t / nt;
+        }
+        auto& mine = blocks[static_cast<std::size_t>(tid)];
+        Scratch own = scratch;
+        for (index_t a = block_first[static_cast<std::size_t>(tid)]; a < block_first[static_cast<std::size_t>(tid) + 1]; ++a) {
+            const std::size_t before = mine.size();
+            fill(a, mine, own);
+            list.offset[static_cast<std::size_t>(a) + 1] = mine.size() - before;
+        }
+    }
+    for (std::size_t a = 1; a < list.offset.size(); ++a) list.offset[a] += list.offset[a - 1];
+    list.index.resize(list.offset.back());
+    for (std::size_t t = 0; t < blocks.size(); ++t)
+        std::copy(blocks[t].begin(), blocks[t].end(),
+                  list.index.begin() + static_cast<std::ptrdiff_t>(list.offset[static_cast<std::size_t>(block_first[t])]));
+}
 }  // namespace detail
 
 /// The gather list: |r_ab| < R h_a, each particle querying the grid with its own radius.
@@ -180,48 +220,19 @@ CsrList build_gather(const CellGrid<Dim, Real>& grid, const Box<Dim, Real>& box,
     const index_t n = x.rows();
     const Real hmax = n > 0 ? h.maxCoeff() : Real(0);
     detail::check_periodic_reach(box, R * hmax);
+    detail_check_list_size(n);
     CsrList list;
-    list.offset.assign(static_cast<std::size_t>(n) + 1, 0);
-    auto visit = [&](index_t a, auto&& emit) {
+    detail::fill_in_blocks(n, detail::NoScratch{}, list,
+                           [&](index_t a, std::vector<list_index_t>& out, detail::NoScratch&) {
         const Vec<Dim, Real> xa = x.row(a).transpose().matrix();
         const Real ra = R * h[a];
         grid.for_each_candidate(xa, ra, [&](index_t b) {
             if (b == a) return;
             Vec<Dim, Real> d = xa - x.row(b).transpose().matrix();
             box.minimum_image(d);
-            if (d.squaredNorm() < ra * ra) emit(b);
+            if (d.squaredNorm() < ra * ra) out.push_back(static_cast<list_index_t>(b));
         });
-    };
-    // one pass: each thread fills its own contiguous block of particles, then the blocks are concatenated
-    // (the result does not depend on the number of threads)
-    detail_check_list_size(n);
-    std::vector<std::vector<list_index_t>> chunk_index;
-    std::vector<index_t> chunk_first;
-#pragma omp parallel
-    {
-#ifdef _OPENMP
-        const int nt = omp_get_num_threads(), tid = omp_get_thread_num();
-#else
-        const int nt = 1, tid = 0;
-#endif
-#pragma omp single
-        {
-            chunk_index.resize(static_cast<std::size_t>(nt));
-            chunk_first.resize(static_cast<std::size_t>(nt) + 1);
-            for (int t = 0; t <= nt; ++t) chunk_first[static_cast<std::size_t>(t)] = n * t / nt;
-        }
-        auto& mine = chunk_index[static_cast<std::size_t>(tid)];
-        for (index_t a = chunk_first[static_cast<std::size_t>(tid)]; a < chunk_first[static_cast<std::size_t>(tid) + 1]; ++a) {
-            const std::size_t before = mine.size();
-            visit(a, [&](index_t b) { mine.push_back(static_cast<list_index_t>(b)); });
-            list.offset[static_cast<std::size_t>(a) + 1] = mine.size() - before;
-        }
-    }
-    for (std::size_t a = 1; a < list.offset.size(); ++a) list.offset[a] += list.offset[a - 1];
-    list.index.resize(list.offset.back());
-    for (std::size_t t = 0; t < chunk_index.size(); ++t)
-        std::copy(chunk_index[t].begin(), chunk_index[t].end(),
-                  list.index.begin() + static_cast<std::ptrdiff_t>(list.offset[static_cast<std::size_t>(chunk_first[t])]));
+    });
     return list;
 }
 
@@ -245,65 +256,26 @@ inline CsrList transpose(const CsrList& l) {
     return t;
 }
 
-/// Scratch of merge() and symmetric_from_gather(), kept between calls so that a steady state allocates nothing.
+/// Scratch of extra_pairs() and symmetric_from_gather(), kept between calls so that a steady state allocates nothing.
 struct ListWorkspace {
-    std::vector<std::vector<list_index_t>> chunks;  ///< per thread: its block of the union
-    std::vector<std::vector<index_t>> marks;   ///< per thread: mark[b] = stamp of the particle whose union holds b
-    std::vector<index_t> chunk_first;
-    index_t epoch = 0;                         ///< marks from earlier calls are below epoch * n
     std::vector<std::vector<std::pair<list_index_t, list_index_t>>> extras;  ///< per thread: (b, a) pairs
     std::vector<std::size_t> fill;
 };
 
-/// The union of two lists, particle by particle: g's neighbours in their order, then those of s not in g.
-/// O(pairs) with a per-thread marker array (no sorting); each thread fills a contiguous block of particles.
-inline void merge(const CsrList& g, const CsrList& s, CsrList& u, ListWorkspace& ws) {
-    const index_t n = g.particles();
-    u.offset.resize(static_cast<std::size_t>(n) + 1);
-    u.offset[0] = 0;
-    const index_t base = ++ws.epoch * (n + 1);  // stamps of this call: base + a, above every earlier one
-#pragma omp parallel
-    {
-#ifdef _OPENMP
-        const int nt = omp_get_num_threads(), tid = omp_get_thread_num();
-#else
-        const int nt = 1, tid = 0;
-#endif
-#pragma omp single
-        {
-            if (ws.chunks.size() < static_cast<std::size_t>(nt)) ws.chunks.resize(static_cast<std::size_t>(nt));
-            if (ws.marks.size() < static_cast<std::size_t>(nt)) ws.marks.resize(static_cast<std::size_t>(nt));
-            ws.chunk_first.resize(static_cast<std::size_t>(nt) + 1);
-            for (int t = 0; t <= nt; ++t) ws.chunk_first[static_cast<std::size_t>(t)] = n * t / nt;
-        }
-        auto& mine = ws.chunks[static_cast<std::size_t>(tid)];
-        mine.clear();
-        auto& mark = ws.marks[static_cast<std::size_t>(tid)];
-        if (mark.size() != static_cast<std::size_t>(n)) mark.assign(static_cast<std::size_t>(n), -1);
-        const index_t lo = ws.chunk_first[static_cast<std::size_t>(tid)], hi = ws.chunk_first[static_cast<std::size_t>(tid) + 1];
-        for (index_t a = lo; a < hi; ++a) {
-            const std::size_t before = mine.size();
-            const index_t stamp = base + a;
-            for (const list_index_t* it = g.begin(a); it != g.end(a); ++it) {
-                mark[static_cast<std::size_t>(*it)] = stamp;
-                mine.push_back(*it);
-            }
-            for (const list_index_t* it = s.begin(a); it != s.end(a); ++it)
-                if (mark[static_cast<std::size_t>(*it)] != stamp) mine.push_back(*it);
-            u.offset[static_cast<std::size_t>(a) + 1] = mine.size() - before;
-        }
-    }
-    for (std::size_t a = 1; a < u.offset.size(); ++a) u.offset[a] += u.offset[a - 1];
-    u.index.resize(u.offset.back());
-    const std::size_t threads = ws.chunk_first.size() - 1;
-    for (std::size_t t = 0; t < threads; ++t)
-        std::copy(ws.chunks[t].begin(), ws.chunks[t].end(),
-                  u.index.begin() + static_cast<std::ptrdiff_t>(u.offset[static_cast<std::size_t>(ws.chunk_first[t])]));
-}
+/// The union of two lists over the same particles, particle by particle: g's neighbours in their order, then those
+/// of s not in g, in s's order.  O(pairs), with a marker array per thread (mark[b] == a: b is in g(a)).
 inline CsrList merge(const CsrList& g, const CsrList& s) {
+    const index_t n = g.particles();
     CsrList u;
-    ListWorkspace ws;
-    merge(g, s, u, ws);
+    detail::fill_in_blocks(n, std::vector<index_t>(static_cast<std::size_t>(n), -1), u,
+                           [&](index_t a, std::vector<list_index_t>& out, std::vector<index_t>& mark) {
+        for (const list_index_t* it = g.begin(a); it != g.end(a); ++it) {
+            mark[static_cast<std::size_t>(*it)] = a;
+            out.push_back(*it);
+        }
+        for (const list_index_t* it = s.begin(a); it != s.end(a); ++it)
+            if (mark[static_cast<std::size_t>(*it)] != a) out.push_back(*it);
+    });
     return u;
 }
 
