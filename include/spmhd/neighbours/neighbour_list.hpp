@@ -36,6 +36,20 @@ inline constexpr Symmetric symmetric{};
 template <class M>
 concept Mode = std::is_same_v<M, Gather> || std::is_same_v<M, Scatter> || std::is_same_v<M, Symmetric>;
 
+namespace detail {
+struct Team {
+    int size = 1, rank = 0;
+};
+/// The calling thread's team size and number inside a parallel region (1 and 0 without OpenMP).
+inline Team team() noexcept {
+#ifdef _OPENMP
+    return {omp_get_num_threads(), omp_get_thread_num()};
+#else
+    return {};
+#endif
+}
+}  // namespace detail
+
 /// A neighbour's index in a list: 32 bits, which halves the lists' memory (the largest per-particle store) and
 /// bounds a system at 2^32 - 1 particles (checked where lists are built).
 using list_index_t = std::uint32_t;
@@ -185,11 +199,8 @@ void fill_in_blocks(index_t n, const Scratch& scratch, CsrList& list, Fill&& fil
     std::vector<index_t> block_first;
 #pragma omp parallel
     {
-#ifdef _OPENMP
-        const int nt = omp_get_num_threads(), tid = omp_get_thread_num();
-#else
-        const int nt = 1, tid = 0;
-#endif
+        const detail::Team team = detail::team();
+        const int nt = team.size, tid = team.rank;
 #pragma omp single
         {
             blocks.resize(static_cast<std::size_t>(nt));
@@ -308,11 +319,8 @@ void extra_pairs(const List& g, const Box<Dim, Real>& box, const Eigen::Array<Re
     int threads = 1;
 #pragma omp parallel
     {
-#ifdef _OPENMP
-        const int nt = omp_get_num_threads(), tid = omp_get_thread_num();
-#else
-        const int nt = 1, tid = 0;
-#endif
+        const detail::Team team = detail::team();
+        const int nt = team.size, tid = team.rank;
 #pragma omp single
         {
             threads = nt;
