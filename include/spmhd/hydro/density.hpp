@@ -179,10 +179,10 @@ void collect_candidates(const neighbours::Tree<Dim, Real>& tree, const Box<Dim, 
 /// bounding box) are collected once into contiguous arrays, then each particle iterates on its own over them,
 /// so a converged particle costs nothing more.  The sums are vectorised loops with the h-dependent factors taken
 /// out, W = sigma/h^d f(q) and dW/dh = -sigma/h^(d+1) (d f + q f'); the self term is candidate r = 0.  A particle
-/// whose kernel outgrows the cell's candidates collects its own (within 1.25 R h).  Each particle's sums run in
+/// whose kernel outgrows the leaf's candidates collects its own (within 1.25 R h).  Each particle's sums run in
 /// the fixed candidate order, so the results do not depend on the number of threads.
 /// If `gather` is given it receives the gather list |r_ab| < R h_a at the converged h (in candidate order; fixed
-/// particles not re-solved use their h), so that no second grid query is needed; `assembler`, if given, records the
+/// particles not re-solved use their h), so that no second tree query is needed; `assembler`, if given, records the
 /// same list in its per-thread buffers (kept between calls), where it can be read as a list without copying.
 /// Throws PhysicsError naming the particle, its neighbour count and h history if it does not converge.
 template <class K, int Dim, int VDim, class Real>
