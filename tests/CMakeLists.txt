@@ -48,13 +48,16 @@ foreach(rel IN LISTS unit_sources)
     endif()
 endforeach()
 
-# The compaction's vector path (core/compress.hpp, AVX-512) is compiled only for a machine that has it: this test is
-# built for the machine it runs on, so that there it checks the vector path against the scalar one.
+# The vector paths of the compaction and the gather-transpose (core/compress.hpp, core/transpose.hpp; AVX-512) are
+# compiled only for a machine that has them: these tests are built for the machine they run on, so that there they
+# check the vector path against the scalar definition.
 include(CheckCXXCompilerFlag)
 check_cxx_compiler_flag(-march=native SPMHD_HAVE_MARCH_NATIVE)
-if(SPMHD_HAVE_MARCH_NATIVE AND TARGET test_core_compress)
-    target_compile_options(test_core_compress PRIVATE -march=native)
-endif()
+foreach(native_test IN ITEMS test_core_compress test_core_transpose)
+    if(SPMHD_HAVE_MARCH_NATIVE AND TARGET ${native_test})
+        target_compile_options(${native_test} PRIVATE -march=native)
+    endif()
+endforeach()
 
 # Static tests (concepts and traits checked with static_assert, plus any run-time cases).
 file(GLOB static_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/static/test_*.cpp")

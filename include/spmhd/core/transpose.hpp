@@ -1,0 +1,82 @@
+// SPDX-License-Identifier: MIT
+// Gather-transpose: the records (rows of fields) of the elements named by an index list, written as columns.
+// A pair loop that reads its neighbours' fields from such columns loads them with unit stride instead of one hardware
+// gather per field: with AVX-512 each group of 8 records is loaded 8 fields at a time and transposed in registers.
+#pragma once
+
+#include <cstddef>
+#include <type_traits>
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#define SPMHD_TRANSPOSE_AVX512 1
+#endif
+
+namespace spmhd::simd {
+
+/// Columns are written in whole groups of 8: column k is written up to index roundup8(count) - 1, and each record is
+/// read in blocks of 8 fields, i.e. up to field roundup8(fields) - 1 (into the next record, so a record array ends
+/// with `transpose_slack` readable elements after its last record).
+inline constexpr std::size_t transpose_slack = 8;
+
+namespace detail {
+template <class Real, class Index>
+void gather_transpose_scalar(const Real* records, std::size_t stride, const Index* index, std::size_t count,
+                             std::size_t fields, Real* const* columns) noexcept {
+    for (std::size_t k = 0; k < fields; ++k)
+        for (std::size_t j = 0; j < count; ++j)
+            columns[k][j] = records[static_cast<std::size_t>(index[j]) * stride + k];
+}
+
+#if defined(SPMHD_TRANSPOSE_AVX512)
+/// In-register transpose of the 8 x 8 block r (row l = record l's 8 fields) into c (column k = field k of the 8
+/// records): unpack pairs, then combine 128-bit and 256-bit halves (24 shuffles).
+inline void transpose8x8(const __m512d r[8], __m512d c[8]) noexcept {
+    __m512d t[8], u[8];
+    const __mmask8 all = 0xFF;  // (the zero-masking forms: GCC 12 warns about the undefined source of the plain ones)
+    for (int i = 0; i < 4; ++i) {
+        t[2 * i] = _mm512_maskz_unpacklo_pd(all, r[2 * i], r[2 * i + 1]);      // r0[0] r1[0] r0[2] r1[2] ...
+        t[2 * i + 1] = _mm512_maskz_unpackhi_pd(all, r[2 * i], r[2 * i + 1]);  // r0[1] r1[1] r0[3] r1[3] ...
+    }
+    const __m512i lo = _mm512_set_epi64(13, 12, 5, 4, 9, 8, 1, 0), hi = _mm512_set_epi64(15, 14, 7, 6, 11, 10, 3, 2);
+    for (int i = 0; i < 2; ++i) {  // rows 4i .. 4i + 3: u = fields {0,4}, {2,6}, {1,5}, {3,7} of four records
+        u[4 * i] = _mm512_permutex2var_pd(t[4 * i], lo, t[4 * i + 2]);
+        u[4 * i + 1] = _mm512_permutex2var_pd(t[4 * i], hi, t[4 * i + 2]);
+        u[4 * i + 2] = _mm512_permutex2var_pd(t[4 * i + 1], lo, t[4 * i + 3]);
+        u[4 * i + 3] = _mm512_permutex2var_pd(t[4 * i + 1], hi, t[4 * i + 3]);
+    }
+    // the low and the high 256-bit halves of two vectors
+    const __m512i low = _mm512_set_epi64(11, 10, 9, 8, 3, 2, 1, 0), high = _mm512_set_epi64(15, 14, 13, 12, 7, 6, 5, 4);
+    constexpr int field[4] = {0, 2, 1, 3};  // u[i] holds fields field[i] and field[i] + 4
+    for (int i = 0; i < 4; ++i) {
+        c[field[i]] = _mm512_permutex2var_pd(u[i], low, u[i + 4]);
+        c[field[i] + 4] = _mm512_permutex2var_pd(u[i], high, u[i + 4]);
+    }
+}
+#endif
+}  // namespace detail
+
+/// columns[k][j] = records[index[j] * stride + k] for j < count and k < fields (fields <= stride): the records of the
+/// indexed elements, transposed.  See transpose_slack for what is read and written past the ends.
+template <class Real, class Index>
+void gather_transpose(const Real* records, std::size_t stride, const Index* index, std::size_t count,
+                      std::size_t fields, Real* const* columns) noexcept {
+#if defined(SPMHD_TRANSPOSE_AVX512)
+    if constexpr (std::is_same_v<Real, double>) {
+        for (std::size_t j0 = 0; j0 < count; j0 += 8) {
+            const Real* row[8];
+            for (std::size_t l = 0; l < 8; ++l)  // a partial last group repeats its first record
+                row[l] = records + static_cast<std::size_t>(index[j0 + l < count ? j0 + l : j0]) * stride;
+            for (std::size_t k0 = 0; k0 < fields; k0 += 8) {
+                __m512d r[8], c[8];
+                for (std::size_t l = 0; l < 8; ++l) r[l] = _mm512_loadu_pd(row[l] + k0);
+                detail::transpose8x8(r, c);
+                for (std::size_t k = 0; k < 8 && k0 + k < fields; ++k) _mm512_storeu_pd(columns[k0 + k] + j0, c[k]);
+            }
+        }
+        return;
+    }
+#endif
+    detail::gather_transpose_scalar(records, stride, index, count, fields, columns);
+}
+
+}  // namespace spmhd::simd

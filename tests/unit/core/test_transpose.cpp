@@ -1,0 +1,37 @@
+// SPDX-License-Identifier: MIT
+// Gather-transpose (core/transpose.hpp): columns[k][j] = records[index[j] * stride + k] for every count, field count
+// and record stride, compared with the plain definition; nothing written past the last group of 8 of each column
+// or past the requested fields.  Compiled with -march=native where the compiler accepts it (tests/CMakeLists.txt),
+// so on an AVX-512 machine it checks the in-register transpose.
+#include <catch2/catch.hpp>
+
+#include <spmhd/core/transpose.hpp>
+
+#include <cstdint>
+#include <random>
+#include <vector>
+
+TEST_CASE("gather_transpose writes each indexed record as a column entry", "[core][transpose]") {
+    namespace simd = spmhd::simd;
+    std::mt19937_64 rng(5);
+    const std::size_t nrec = 50;
+    for (std::size_t stride : {1u, 7u, 8u, 15u, 20u, 23u, 24u})
+        for (std::size_t fields : {std::size_t(1), stride / 2 + 1, stride})
+            for (std::size_t count : {0u, 1u, 7u, 8u, 9u, 16u, 61u}) {
+                std::vector<double> records(nrec * stride + simd::transpose_slack);
+                for (std::size_t i = 0; i < records.size(); ++i) records[i] = 0.25 + double(i);
+                std::uniform_int_distribution<std::uint32_t> pick(0, nrec - 1);
+                std::vector<std::uint32_t> index(count);
+                for (auto& i : index) i = pick(rng);
+                const std::size_t padded = (count + 7) / 8 * 8, sentinel = padded + 1;
+                std::vector<std::vector<double>> store(fields + 1, std::vector<double>(sentinel + 1, -1.0));
+                std::vector<double*> columns(fields);
+                for (std::size_t k = 0; k < fields; ++k) columns[k] = store[k].data();
+                simd::gather_transpose(records.data(), stride, index.data(), count, fields, columns.data());
+                for (std::size_t k = 0; k < fields; ++k) {
+                    for (std::size_t j = 0; j < count; ++j) REQUIRE(store[k][j] == records[index[j] * stride + k]);
+                    REQUIRE(store[k][sentinel] == -1.0);  // nothing past the last group of 8
+                }
+                for (double v : store[fields]) REQUIRE(v == -1.0);  // no column past the fields asked for
+            }
+}
