@@ -7,6 +7,7 @@
 #include "spmhd/core/compress.hpp"
 #include "spmhd/core/errors.hpp"
 #include "spmhd/core/particles.hpp"
+#include "spmhd/core/step_scratch.hpp"
 #include "spmhd/kernel/evaluate.hpp"
 #include "spmhd/neighbours/neighbour_list.hpp"
 #include "spmhd/neighbours/tree.hpp"
@@ -95,21 +96,25 @@ struct Candidates {
 /// memory (positions: Tree::sorted_x).
 template <int Dim, class Real>
 struct SlotFields {
-    std::vector<Real> m;
-    std::array<std::vector<Real>, Dim> v;
+    const Real* m = nullptr;
+    std::array<const Real*, Dim> v{};
 
+    /// Fill the columns in `scratch` (room for (1 + Dim) n elements), which they then view.
     template <int VDim>
-    void fill(const neighbours::Tree<Dim, Real>& tree, const ParticleData<Dim, VDim, Real>& ps) {
-        const index_t n = ps.size();
-        m.resize(static_cast<std::size_t>(n));
-        for (auto& vk : v) vk.resize(static_cast<std::size_t>(n));
+    void fill(const neighbours::Tree<Dim, Real>& tree, const ParticleData<Dim, VDim, Real>& ps, Real* scratch) {
+        const std::size_t n = static_cast<std::size_t>(ps.size());
+        Real* const mm = scratch;
+        std::array<Real*, Dim> vv;
+        for (std::size_t k = 0; k < Dim; ++k) vv[k] = scratch + (1 + k) * n;
         const index_t* order = tree.order();
 #pragma omp parallel for schedule(static)
-        for (index_t j = 0; j < n; ++j) {
+        for (std::size_t j = 0; j < n; ++j) {
             const index_t b = order[j];
-            m[static_cast<std::size_t>(j)] = ps.m[b];
-            for (int k = 0; k < Dim; ++k) v[static_cast<std::size_t>(k)][static_cast<std::size_t>(j)] = ps.v(b, k);
+            mm[j] = ps.m[b];
+            for (int k = 0; k < Dim; ++k) vv[static_cast<std::size_t>(k)][j] = ps.v(b, k);
         }
+        m = mm;
+        for (std::size_t k = 0; k < Dim; ++k) v[k] = vv[k];
     }
 };
 
@@ -152,11 +157,11 @@ void collect_candidates(const neighbours::Tree<Dim, Real>& tree, const Box<Dim, 
         simd::mask_less(g2, rr, len, c.mask.data());
         const std::size_t n = c.count;
         const std::size_t kept = simd::compress(tree.order() + first, len, c.mask.data(), c.index.data() + n);
-        simd::compress(slots.m.data() + first, len, c.mask.data(), c.m.data() + n);
+        simd::compress(slots.m + first, len, c.mask.data(), c.m.data() + n);
         for (int k = 0; k < Dim; ++k) {
             const auto kk = static_cast<std::size_t>(k);
             simd::compress(tree.sorted_x(k) + first, len, c.mask.data(), c.x[kk].data() + n);
-            simd::compress(slots.v[kk].data() + first, len, c.mask.data(), c.v[kk].data() + n);
+            simd::compress(slots.v[kk] + first, len, c.mask.data(), c.v[kk].data() + n);
         }
         c.count = n + kept;
     }
@@ -207,9 +212,8 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
     const bool lists = gather || assembler;  // record the gather list
     if (lists) assemble.reset(n);
     const index_t ncells = grid.cell_count();
-    static thread_local detail::SlotFields<Dim, Real> kept_slots;  // the calling thread's, kept between calls
-    const detail::SlotFields<Dim, Real>& slots = kept_slots;        // (the name, not the thread_local, is shared)
-    kept_slots.fill(grid, ps);
+    detail::SlotFields<Dim, Real> slots;  // in the calling thread's step scratch, kept between calls
+    slots.fill(grid, ps, spmhd::detail::step_scratch<Real>(static_cast<std::size_t>(1 + Dim) * static_cast<std::size_t>(n)));
 
 #pragma omp parallel reduction(max : max_it) reduction(+ : tot_it, nsum)
     {

@@ -5,6 +5,8 @@
 #include "spmhd/core/box.hpp"
 #include "spmhd/core/compiler.hpp"
 #include "spmhd/core/particles.hpp"
+#include "spmhd/core/transpose.hpp"
+#include "spmhd/core/step_scratch.hpp"
 #include "spmhd/dissipation/concepts.hpp"
 #include "spmhd/divb/policies.hpp"
 #include "spmhd/hydro/pair.hpp"
@@ -57,6 +59,33 @@ Real column_max(const Real* c, std::size_t n) noexcept {
     for (std::size_t j = 0; j < n; ++j) m = c[j] > m ? c[j] : m;
     return m;
 }
+
+/// The fields of a neighbour b that the force loop reads, as one record per particle: the rows that
+/// simd::gather_transpose turns into the pair loop's contiguous neighbour columns (x and v and B take 3 slots
+/// whatever Dim and VDim; psi is the cleaning field as the pair term uses it: c_h psi with variable speed).
+template <class Phys>
+struct NeighbourRecord {
+    static constexpr std::size_t x = 0, h = 3, v = 4, m = 7, rho = 8, omega = 9, P = 10, cs = 11, u = 12, alpha = 13,
+                                 divv = 14, B = 15, alphaB = 18, psi = 19, D = 20;
+    static constexpr std::size_t fields = Phys::nonideal_in_force_loop ? 23 : Phys::magnetic ? 20 : 15;
+
+    template <int Dim, int VDim, class Real>
+    static void fill(const ParticleData<Dim, VDim, Real>& ps, index_t b, Real* rec) noexcept {
+        for (int k = 0; k < 3; ++k) rec[x + k] = k < Dim ? ps.x(b, std::min(k, Dim - 1)) : Real(0);
+        for (int k = 0; k < 3; ++k) rec[v + k] = k < VDim ? ps.v(b, std::min(k, VDim - 1)) : Real(0);
+        rec[h] = ps.h[b]; rec[m] = ps.m[b]; rec[rho] = ps.rho[b]; rec[omega] = ps.omega[b]; rec[P] = ps.P[b];
+        rec[cs] = ps.cs[b]; rec[u] = ps.u[b]; rec[alpha] = ps.alpha[b]; rec[divv] = ps.divv[b];
+        if constexpr (Phys::magnetic) {
+            for (int k = 0; k < 3; ++k) rec[B + k] = k < VDim ? ps.B(b, std::min(k, VDim - 1)) : Real(0);
+            rec[alphaB] = ps.alphaB[b];
+            constexpr divb::Kind clean = Phys::divb_kind;
+            rec[psi] = clean == divb::Kind::constrained_varspeed ? ps.ch[b] * ps.psi[b]
+                       : clean == divb::Kind::dedner || clean == divb::Kind::constrained ? ps.psi[b] : Real(0);
+        }
+        if constexpr (Phys::nonideal_in_force_loop)
+            for (int k = 0; k < 3; ++k) rec[D + k] = k < VDim ? ps.D(b, std::min(k, VDim - 1)) : Real(0);
+    }
+};
 }  // namespace detail
 
 /// Fill dv/dt, du/dt and the signal speed of every free particle from the symmetric list (a neighbours::CsrList or
@@ -94,9 +123,16 @@ ForceStats compute_forces(const Phys& phys, const Box<Dim, Real>& box, ParticleD
     // scratch columns of the pair loop (see below)
     constexpr std::size_t c_dv = 0, c_du = 3, c_switch = 4, c_vsig = 5, c_inside = 6, c_dB = 7, c_divB = 10, c_gp0 = 11,
                           c_gB = 14, columns = 23;
+    // every particle's neighbour record, in the calling thread's step scratch
+    using Rec = detail::NeighbourRecord<Phys>;
+    const std::size_t record_end = static_cast<std::size_t>(n) * Rec::fields;
+    Real* const records = spmhd::detail::step_scratch<Real>(record_end + simd::transpose_slack);
+#pragma omp parallel for schedule(static)
+    for (index_t b = 0; b < n; ++b) Rec::fill(ps, b, records + static_cast<std::size_t>(b) * Rec::fields);
+    std::fill(records + record_end, records + record_end + simd::transpose_slack, Real(0));
 #pragma omp parallel reduction(+ : npairs)
     {
-    std::vector<Real> scratch;
+    std::vector<Real> scratch, nb_fields;  // pair columns; the neighbours' records as columns
     std::vector<neighbours::list_index_t> nb_scratch;  // a's neighbours, where the list keeps them in parts
 #pragma omp for schedule(dynamic, 64)
     for (index_t slot = 0; slot < n; ++slot) {
@@ -161,6 +197,10 @@ ForceStats compute_forces(const Phys& phys, const Box<Dim, Real>& box, ParticleD
         if (scratch.size() < columns * stride) scratch.resize(columns * stride);
         Real* col[columns];
         for (std::size_t c = 0; c < columns; ++c) col[c] = scratch.data() + c * stride;
+        if (nb_fields.size() < Rec::fields * stride) nb_fields.resize(Rec::fields * stride);
+        Real* f[Rec::fields];  // f[field][j]: field of neighbour nb[j]
+        for (std::size_t c = 0; c < Rec::fields; ++c) f[c] = nb_fields.data() + c * stride;
+        simd::gather_transpose(records, Rec::fields, nb, count, Rec::fields, f);
         SPMHD_IVDEP
         for (std::size_t j = 0; j < count; ++j) {
             const index_t b = nb[j];
@@ -176,25 +216,25 @@ ForceStats compute_forces(const Phys& phys, const Box<Dim, Real>& box, ParticleD
             rj.du = 0; rj.vsig = 0; rj.switch_sum = 0;
             Vec<Dim, Real> d;
             for (int k = 0; k < Dim; ++k) {
-                const Real dk = xa[k] - ps.x(b, k);  // half_L = infinity in an open direction
+                const Real dk = xa[k] - f[Rec::x + k][j];  // half_L = infinity in an open direction
                 d[k] = dk > half_L[k] ? dk - L[k] : (dk < -half_L[k] ? dk + L[k] : dk);
             }
             const Real r = std::sqrt(d.squaredNorm());
             q.b = b;
-            q.h_b = ps.h[b];
+            q.h_b = f[Rec::h][j];
             const bool inside = ((r < Rha) | (r < R * q.h_b)) & (r > 0);
             const Real rinv = r > 0 ? Real(1) / r : Real(0);
             q.r = r;
             q.rhat = d * rinv;
-            for (int k = 0; k < VDim; ++k) q.v_ab[k] = va[k] - ps.v(b, k);
+            for (int k = 0; k < VDim; ++k) q.v_ab[k] = va[k] - f[Rec::v + k][j];
             q.vdotr = q.v_ab.template head<Dim>().dot(q.rhat);
             const Real hinv_b = Real(1) / q.h_b;
             q.Fa = kernel::dw_dr_hinv<K, Dim>(r, hinv_a);
             q.Fb = kernel::dw_dr_hinv<K, Dim>(r, hinv_b);
             q.Wa = kernel::w_hinv<K, Dim>(r, hinv_a);
-            q.m_b = ps.m[b];
-            q.rho_b = ps.rho[b]; q.Omega_b = ps.omega[b]; q.P_b = ps.P[b]; q.cs_b = ps.cs[b];
-            q.u_b = ps.u[b]; q.alpha_b = ps.alpha[b]; q.divv_b = ps.divv[b];
+            q.m_b = f[Rec::m][j];
+            q.rho_b = f[Rec::rho][j]; q.Omega_b = f[Rec::omega][j]; q.P_b = f[Rec::P][j]; q.cs_b = f[Rec::cs][j];
+            q.u_b = f[Rec::u][j]; q.alpha_b = f[Rec::alpha][j]; q.divv_b = f[Rec::divv][j];
             q.inv_OmRho_b = Real(1) / (q.Omega_b * q.rho_b);  // as set_reciprocals()
             q.inv_rho_b = q.Omega_b * q.inv_OmRho_b;
             col[c_inside][j] = inside ? Real(1) : Real(0);
@@ -202,8 +242,8 @@ ForceStats compute_forces(const Phys& phys, const Box<Dim, Real>& box, ParticleD
             const Real inv_OmRho2_b = q.inv_OmRho_b * q.inv_rho_b;
             [[maybe_unused]] const Real Pb_term = q.P_b * inv_OmRho2_b;
             if constexpr (Phys::magnetic) {
-                for (int k = 0; k < VDim; ++k) q.B_b[k] = ps.B(b, k);
-                q.alphaB_b = ps.alphaB[b];
+                for (int k = 0; k < VDim; ++k) q.B_b[k] = f[Rec::B + k][j];
+                q.alphaB_b = f[Rec::alphaB][j];
                 const Real Ban = q.B_a.template head<Dim>().dot(q.rhat), Bbn = q.B_b.template head<Dim>().dot(q.rhat);
                 const Real Bb2 = q.B_b.squaredNorm();
                 q.cf_a = detail::fast_speed(q.cs_a * q.cs_a, Ba2 * q.inv_rho_a, Ban * Ban * q.inv_rho_a);
@@ -217,14 +257,14 @@ ForceStats compute_forces(const Phys& phys, const Box<Dim, Real>& box, ParticleD
                 if constexpr (!Phys::euler_potentials) rj.dBevol -= q.m_b * Ban * fa * q.v_ab;
                 if constexpr (Phys::nonideal_in_force_loop) {  // d(B/rho)/dt = -sum_b m_b [ (rhat x D_a) f_a + (rhat x D_b) f_b ]
                     Vec<3, Real> Db;
-                    for (int k = 0; k < 3; ++k) Db[k] = k < VDim ? ps.D(b, k) : Real(0);
+                    for (int k = 0; k < 3; ++k) Db[k] = f[Rec::D + k][j];
                     rj.dBevol += nonideal::induction_pair<Dim>(q.rhat, q.m_b, fa, fb, Da, Db).template head<VDim>();
                 }
                 if constexpr (clean == divb::Kind::constrained || varspeed) {  // Tricco & Price 2012, eq. 25
-                    const Real psi_b = varspeed ? ps.ch[b] * ps.psi[b] : ps.psi[b];
+                    const Real psi_b = f[Rec::psi][j];
                     rj.dBevol.template head<Dim>() -= q.m_b * (psi_a * fa + psi_b * fb) * q.rhat;
                 } else if constexpr (clean == divb::Kind::dedner) {
-                    const Vec<Dim, Real> g = q.m_b * (psi_a - ps.psi[b]) * q.Fa * q.rhat;
+                    const Vec<Dim, Real> g = q.m_b * (psi_a - f[Rec::psi][j]) * q.Fa * q.rhat;
                     col[c_gp0][j] = g[0];
                     if constexpr (Dim > 1) col[c_gp0 + 1][j] = g[std::min(1, Dim - 1)];
                     if constexpr (Dim > 2) col[c_gp0 + 2][j] = g[std::min(2, Dim - 1)];
