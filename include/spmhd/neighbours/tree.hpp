@@ -184,6 +184,9 @@ private:
             keys_.swap(key_tmp_);
             index_.swap(index_tmp_);
         }
+        // the radix passes are the exception after the first build (see build), so their scratch is not kept
+        std::vector<std::uint64_t>().swap(key_tmp_);
+        std::vector<index_t>().swap(index_tmp_);
     }
 
     /// Make node `id` over slots [first, last) at tree depth `level`: a leaf, or 2^Dim key-range children.
