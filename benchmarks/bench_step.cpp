@@ -18,6 +18,7 @@ template <class Phys>
 void BM_step(benchmark::State& state, Layout layout, double flops) {
     auto& f = bench::fixture<Phys>(static_cast<int>(state.range(0)), layout);
     f.sys.reset_phase_times();
+    const bool peak_known = bench::reset_peak_resident();  // the peak over the timed steps, not the set-up's
     long steps = 0;
     for (auto _ : state) {
         f.stepper.step(f.sys);
@@ -35,7 +36,11 @@ void BM_step(benchmark::State& state, Layout layout, double flops) {
     state.counters["ns_density"] = benchmark::Counter(t.density * per);
     state.counters["ns_force"] = benchmark::Counter(t.force * per);
     state.counters["ns_update"] = benchmark::Counter(t.update * per);
-    state.counters["bytes_per_particle"] = benchmark::Counter((bench::resident_bytes() - f.rss_before) / n);
+    // peak resident memory during the steps, less what was resident before the system was built (where the peak
+    // cannot be reset: resident memory after the steps) and less the fixture's own copy of h (not the solver's)
+    const double fixture_own = double(f.h_converged.size()) * double(sizeof(double));
+    const double used = (peak_known ? bench::peak_resident_bytes() : bench::resident_bytes()) - f.rss_before - fixture_own;
+    state.counters["bytes_per_particle"] = benchmark::Counter(used / n);
 }
 
 void BM_step_mhd(benchmark::State& state) { BM_step<MhdPhys>(state, Layout::uniform, bench::flops_mhd_pair); }

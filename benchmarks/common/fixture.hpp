@@ -118,6 +118,28 @@ inline double resident_bytes() {
     return got == 2 ? double(resident) * 4096.0 : 0;
 }
 
+/// Restart the kernel's count of the peak resident memory (writes 5 to /proc/self/clear_refs, Linux >= 4.0);
+/// false where that is not possible.
+inline bool reset_peak_resident() {
+    std::FILE* f = std::fopen("/proc/self/clear_refs", "w");
+    if (!f) return false;
+    const bool ok = std::fputs("5", f) >= 0;
+    return std::fclose(f) == 0 && ok;
+}
+
+/// Peak resident bytes of this process since the last reset_peak_resident() (VmHWM of /proc/self/status; 0 where
+/// that is unavailable).
+inline double peak_resident_bytes() {
+    std::FILE* f = std::fopen("/proc/self/status", "r");
+    if (!f) return 0;
+    char line[256];
+    long kib = -1;
+    while (std::fgets(line, sizeof line, f))
+        if (std::sscanf(line, "VmHWM: %ld kB", &kib) == 1) break;
+    std::fclose(f);
+    return kib >= 0 ? double(kib) * 1024.0 : 0;
+}
+
 /// A system (with its symmetric list, System::neighbour_list()) built outside the timed loops and cached: Google
 /// Benchmark runs every repetition of one benchmark before the next, so each (solver, set-up, size) is built once.
 template <class Phys>
