@@ -51,7 +51,7 @@ std::string h_failure_message(index_t a, const Vec<Dim, Real>& xa, int iteration
     return os.str();
 }
 
-/// The candidate neighbours of a group of particles (one tree leaf, or one particle), copied once into contiguous
+/// The candidate neighbours of a group of particles (one tree group, or one particle), copied once into contiguous
 /// arrays so that every kernel sum over them is one unit-stride vectorised loop: every particle within `radius` of
 /// the group's bounding box [lo, hi], with its position, mass and velocity.  In a periodic direction (`image`) each
 /// pair takes the minimum image.  Also per-candidate scratch for one member at a time.
@@ -179,12 +179,13 @@ void collect_candidates(const neighbours::Tree<Dim, Real>& tree, const Box<Dim, 
 /// giving div v and tr(S S^T) of its traceless symmetric part.  Fixed (boundary) particles keep h, rho and Omega
 /// unless `solve_fixed` (done once at set-up, so that they are in equilibrium with the free particles beside them).
 ///
-/// `grid` is the neighbours::Tree of the current positions; its leaves are the groups.
+/// `grid` is the neighbours::Tree of the current positions; its groups (single leaves or runs of sibling leaves) are
+/// the groups here.
 /// Work is done per group: the candidates of all the group's particles (within 1.1 R h_max of its
 /// bounding box) are collected once into contiguous arrays, then each particle iterates on its own over them,
 /// so a converged particle costs nothing more.  The sums are vectorised loops with the h-dependent factors taken
 /// out, W = sigma/h^d f(q) and dW/dh = -sigma/h^(d+1) (d f + q f'); the self term is candidate r = 0.  A particle
-/// whose kernel outgrows the leaf's candidates collects its own (within 1.25 R h).  Each particle's sums run in
+/// whose kernel outgrows the group's candidates collects its own (within 1.25 R h).  Each particle's sums run in
 /// the fixed candidate order, so the results do not depend on the number of threads.
 /// If `gather` is given it receives the gather list |r_ab| < R h_a at the converged h (in candidate order; fixed
 /// particles not re-solved use their h), so that no second tree query is needed; `assembler`, if given, records the
@@ -211,7 +212,7 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
     neighbours::CsrAssembler& assemble = assembler ? *assembler : local_assembler;
     const bool lists = gather || assembler;  // record the gather list
     if (lists) assemble.reset(n);
-    const index_t ncells = grid.cell_count();
+    const index_t ngroups = grid.group_count();
     detail::SlotFields<Dim, Real> slots;  // in the calling thread's step scratch, kept between calls
     slots.fill(grid, ps, spmhd::detail::step_scratch<Real>(static_cast<std::size_t>(1 + Dim) * static_cast<std::size_t>(n)));
 
@@ -222,8 +223,8 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
         neighbours::CsrAssembler::Buffer* out = lists ? &assemble.thread_buffer() : nullptr;
         neighbours::CsrAssembler::Tags* tags = lists ? &assemble.thread_tags() : nullptr;
 #pragma omp for schedule(dynamic, 4)
-        for (index_t cell = 0; cell < ncells; ++cell) {
-            const std::size_t first = grid.cell_begin(cell), last = grid.cell_end(cell);
+        for (index_t g = 0; g < ngroups; ++g) {
+            const std::size_t first = grid.group_begin(g), last = grid.group_end(g);
             if (first == last) continue;
             Vec<Dim, Real> lo = Vec<Dim, Real>::Constant(std::numeric_limits<Real>::max()), hi = -lo;
             Real hmax = 0;

@@ -22,7 +22,7 @@ namespace spmhd::neighbours {
 /// uniform ones do.  Periodic directions are ghost-free: node distances use the minimum image of the centres, and
 /// the caller takes the minimum image of each separation (for_each_cell reports every periodic direction as
 /// `full`, with shift 0), which is valid while radii stay below half the box.
-/// The density pass (hydro::compute_density) uses cell_count/cell_begin/cell_end (the leaves, its groups), index_of,
+/// The density pass (hydro::compute_density) uses group_count/group_begin/group_end (runs of sibling leaves), index_of,
 /// order, sorted_x and for_each_cell.
 template <int Dim, class Real = double>
 class Tree {
@@ -70,15 +70,23 @@ public:
         }
         nodes_.clear();
         leaves_.clear();
+        leaf_parent_.clear();
+        group_first_.clear();
         if (n == 0) return;
         nodes_.push_back(Node{});
-        split(0, 0, static_cast<std::size_t>(n), 0);
+        split(0, 0, static_cast<std::size_t>(n), 0, no_parent);
+        make_groups();
     }
 
     /// Number of leaves; leaf c holds the slots [cell_begin(c), cell_end(c)), in Morton order.
     index_t cell_count() const noexcept { return static_cast<index_t>(leaves_.size()); }
     std::size_t cell_begin(index_t c) const noexcept { return nodes_[leaves_[static_cast<std::size_t>(c)]].first; }
     std::size_t cell_end(index_t c) const noexcept { return nodes_[leaves_[static_cast<std::size_t>(c)]].last; }
+    /// Number of groups (the density pass's): group g holds the slots [group_begin(g), group_end(g)), one leaf or a
+    /// run of sibling leaves (see make_groups), in Morton order.
+    index_t group_count() const noexcept { return group_first_.empty() ? 0 : static_cast<index_t>(group_first_.size()) - 1; }
+    std::size_t group_begin(index_t g) const noexcept { return group_first_[static_cast<std::size_t>(g)]; }
+    std::size_t group_end(index_t g) const noexcept { return group_first_[static_cast<std::size_t>(g) + 1]; }
     /// Slot j holds particle index_of(j); order() is that permutation (particles along the Morton curve).
     index_t index_of(std::size_t j) const noexcept { return index_[j]; }
     const index_t* order() const noexcept { return index_.data(); }
@@ -190,7 +198,7 @@ private:
     }
 
     /// Make node `id` over slots [first, last) at tree depth `level`: a leaf, or 2^Dim key-range children.
-    void split(std::size_t id, std::size_t first, std::size_t last, int level) {
+    void split(std::size_t id, std::size_t first, std::size_t last, int level, std::size_t parent) {
         nodes_[id].first = first;
         nodes_[id].last = last;
         if (last - first <= leaf_size_ || level >= bits) {
@@ -205,6 +213,7 @@ private:
                 }
             set_box(id, lo, hi);
             leaves_.push_back(id);
+            leaf_parent_.push_back(parent);
             return;
         }
         // children: the ranges of equal Dim-bit digit at this level (keys are sorted, so they are contiguous)
@@ -222,7 +231,7 @@ private:
         for (int digit = 0; digit < (1 << Dim); ++digit)
             nonempty += bound[static_cast<std::size_t>(digit + 1)] > bound[static_cast<std::size_t>(digit)] ? 1 : 0;
         if (nonempty == 1) {  // all in one child: descend without making a node for it
-            split(id, first, last, level + 1);
+            split(id, first, last, level + 1, parent);
             return;
         }
         const std::size_t child = nodes_.size();
@@ -232,7 +241,7 @@ private:
         std::size_t c = child;
         for (int digit = 0; digit < (1 << Dim); ++digit) {
             const std::size_t a = bound[static_cast<std::size_t>(digit)], b = bound[static_cast<std::size_t>(digit + 1)];
-            if (b > a) split(c++, a, b, level + 1);
+            if (b > a) split(c++, a, b, level + 1, id);
         }
         std::array<Real, Dim> lo{}, hi{};
         lo.fill(std::numeric_limits<Real>::max());
@@ -253,6 +262,30 @@ private:
     std::array<std::vector<Real>, Dim> sorted_x_;
     std::vector<Node> nodes_;
     std::vector<std::size_t> leaves_;
+    std::vector<std::size_t> leaf_parent_;  ///< the node each leaf is a child of
+    std::vector<std::size_t> group_first_;  ///< first slot of each group, then n
+    static constexpr std::size_t no_parent = std::numeric_limits<std::size_t>::max();
+
+    /// Groups: runs of sibling leaves, merged while the group has fewer than leaf_size/2 particles and stays within
+    /// leaf_size.  Where the lattice does not align with the octree (e.g. 100^3 particles) many leaves hold only a
+    /// few particles; merging siblings keeps the density pass's groups near leaf_size/2 .. leaf_size particles.
+    void make_groups() {
+        const std::size_t min_group = std::max<std::size_t>(leaf_size_ / 2, 1);
+        std::size_t open = 0;  // particles in the group being built
+        for (std::size_t i = 0; i < leaves_.size(); ++i) {
+            const Node& leaf = nodes_[leaves_[i]];
+            const std::size_t count = leaf.last - leaf.first;
+            const bool join = i > 0 && leaf_parent_[i] == leaf_parent_[i - 1] && open < min_group &&
+                              open + count <= leaf_size_;
+            if (join) {
+                open += count;
+            } else {
+                group_first_.push_back(leaf.first);
+                open = count;
+            }
+        }
+        group_first_.push_back(nodes_.empty() ? 0 : nodes_[0].last);
+    }
 };
 
 }  // namespace spmhd::neighbours
