@@ -68,7 +68,8 @@ struct ParticleData {
     Scalars gradB;      ///< |grad B| (Frobenius norm of the SPH gradient; Tricco & Price 2013 switch)
     Scalars dpsi;       ///< rate of the evolved cleaning field
     Scalars ch;         ///< cleaning speed c_h
-    Vectors<VDim> J;    ///< current density J = curl B (non-ideal MHD; difference curl, Price 2012 eq. 84)
+    Vectors<VDim> J;    ///< current density J = curl B (non-ideal MHD; difference curl, Price 2012 eq. 84; J, D
+                        ///< and eta are empty in a System without non-ideal terms)
     Vectors<VDim> D;    ///< non-ideal electric-field term D = eta_O J + eta_H J x Bhat - eta_A (J x Bhat) x Bhat
     Scalars eta;        ///< sum of the non-ideal diffusion coefficients |eta| (timestep)
 
@@ -98,10 +99,19 @@ struct ParticleData {
         fixed.resize(static_cast<std::size_t>(n), 0);
     }
 
+    /// Free the non-ideal MHD fields J, D and eta (0 rows), which a solver without non-ideal terms never reads
+    /// (System does this for such solvers: 56 bytes per particle).  resize() gives them rows again.
+    void release_nonideal_fields() {
+        J.resize(0, Eigen::NoChange);
+        D.resize(0, Eigen::NoChange);
+        eta.resize(0);
+    }
+
     /// Reorder every field: particle j becomes the particle order[j] was (order: a permutation of 0 .. size()-1).
     void permute(const index_t* order) {
         const index_t n = size();
         auto move_rows = [&](auto& col) {
+            if (col.rows() == 0) return;  // a released field (release_nonideal_fields) stays empty
             using Col = std::remove_reference_t<decltype(col)>;
             Col out(col.rows(), col.cols());
             for (index_t j = 0; j < n; ++j) out.row(j) = col.row(order[j]);

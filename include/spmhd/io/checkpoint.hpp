@@ -67,11 +67,12 @@ void write_checkpoint(const std::string& path, const Sys& sys, const CheckpointS
         auto p = h5::create_group(g.id(), "Particles");
         const auto& ps = sys.particles();
         for_each_particle_array(ps, [&](const char* name, const auto& arr) {
-            // row-major copy of the N x k column-major array, every bit kept
-            const std::size_t n = std::size_t(arr.rows()), k = std::size_t(arr.cols());
-            std::vector<double> buf(n * k);
-            for (std::size_t i = 0; i < n; ++i)
-                for (std::size_t j = 0; j < k; ++j) buf[i * k + j] = arr(Eigen::Index(i), Eigen::Index(j));
+            // row-major copy of the N x k column-major array, every bit kept (a released, empty field as zeros)
+            const std::size_t n = std::size_t(ps.size()), k = std::size_t(arr.cols());
+            std::vector<double> buf(n * k, 0.0);
+            if (arr.rows() > 0)
+                for (std::size_t i = 0; i < n; ++i)
+                    for (std::size_t j = 0; j < k; ++j) buf[i * k + j] = arr(Eigen::Index(i), Eigen::Index(j));
             h5::write_dataset(p.id(), name, buf.data(), n, k);
         });
         h5::write_dataset(p.id(), "fixed", ps.fixed.data(), ps.fixed.size(), 1);
@@ -137,6 +138,7 @@ void restore(Sys& sys, const Checkpoint<Sys::dim, Sys::vdim>& ck, const std::str
         throw h5::Error("spmhd::io: " + path + " holds " + std::to_string(ck.particles.size()) +
                         " particles, this run set up " + std::to_string(sys.particles().size()));
     sys.particles() = ck.particles;
+    if constexpr (!Sys::physics_type::nonideal) sys.particles().release_nonideal_fields();  // as System's constructor
     sys.restore_step_state({ck.state.time, ck.state.timestep, ck.state.parabolic_timestep, long(ck.state.steps)});
 }
 

@@ -52,6 +52,7 @@ public:
     System(Phys physics, box_type box, particles_type particles) try
         : phys_(std::move(physics)), box_(box), ps_(std::move(particles)) {
         wrapped_ = validate::system_input(phys_, box_, ps_);  // hook: the checks live in core/validate.hpp
+        if constexpr (!Phys::nonideal) ps_.release_nonideal_fields();  // never read without non-ideal terms
         // boundary particles: h, rho and Omega from the same summation as their free neighbours, once, then frozen
         if (std::any_of(ps_.fixed.begin(), ps_.fixed.end(), [](std::uint8_t f) { return f != 0; })) {
             const auto B0 = ps_.B;

@@ -67,6 +67,13 @@ void check_continuation(Make make, int n, const std::string& file) {
     const auto ck = spmhd::io::read_checkpoint<decltype(resumed)::dim, decltype(resumed)::vdim>(path);
     spmhd::io::restore(resumed, ck, path);
     require_identical(resumed.particles(), first.particles());
+    if constexpr (!decltype(first)::physics_type::nonideal) {  // the fields such a solver never reads stay released
+        CHECK(first.particles().J.rows() == 0);
+        CHECK(resumed.particles().D.rows() == 0);
+        CHECK(resumed.particles().eta.rows() == 0);
+    } else {
+        CHECK(resumed.particles().J.rows() == resumed.particles().size());
+    }
     CHECK(resumed.time() == first.time());
     CHECK(resumed.timestep() == first.timestep());
     CHECK(resumed.steps() == long(n));
