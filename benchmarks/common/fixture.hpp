@@ -34,6 +34,9 @@
 #include <numbers>
 #include <random>
 #include <utility>
+#if defined(__GLIBC__)
+#include <malloc.h>  // malloc_trim
+#endif
 
 namespace bench {
 
@@ -108,8 +111,12 @@ spmhd::System<Phys> make_system(int nx, Layout layout) {
     return Sys(phys, box, std::move(ps));
 }
 
-/// Bytes resident in this process now (from /proc/self/statm; 0 where that is unavailable).
+/// Bytes resident in this process now (from /proc/self/statm; 0 where that is unavailable), after returning the
+/// freed heap memory to the system where the C library can (glibc).
 inline double resident_bytes() {
+#if defined(__GLIBC__)
+    malloc_trim(0);
+#endif
     std::FILE* f = std::fopen("/proc/self/statm", "r");
     if (!f) return 0;
     long pages = 0, resident = 0;
@@ -119,8 +126,12 @@ inline double resident_bytes() {
 }
 
 /// Restart the kernel's count of the peak resident memory (writes 5 to /proc/self/clear_refs, Linux >= 4.0);
-/// false where that is not possible.
+/// false where that is not possible.  With glibc, the heap memory freed so far (the set-up's temporaries) is first
+/// returned to the system, so that the peak counts what is in use from here on.
 inline bool reset_peak_resident() {
+#if defined(__GLIBC__)
+    malloc_trim(0);
+#endif
     std::FILE* f = std::fopen("/proc/self/clear_refs", "w");
     if (!f) return false;
     const bool ok = std::fputs("5", f) >= 0;
