@@ -5,8 +5,8 @@
 #include "spmhd/core/box.hpp"
 #include "spmhd/core/compiler.hpp"
 #include "spmhd/core/particles.hpp"
-#include "spmhd/core/transpose.hpp"
 #include "spmhd/core/step_scratch.hpp"
+#include "spmhd/core/transpose.hpp"
 #include "spmhd/dissipation/concepts.hpp"
 #include "spmhd/divb/policies.hpp"
 #include "spmhd/hydro/pair.hpp"
@@ -183,8 +183,10 @@ ForceStats compute_forces(const Phys& phys, const Box<Dim, Real>& box, ParticleD
         // The pair loop writes each pair's contributions to columns of a per-thread scratch array and the sums are
         // taken afterwards, column by column in the list's fixed order: the loop itself has no reductions, no
         // branches (every pair term is branch-free or if-converted) and no aggregates that escape, so the compiler
-        // vectorises it (gathering the neighbour fields by index).  Pairs beyond both kernels (q >= R) and
-        // coincident particles contribute exactly zero through F = 0 and 1/r := 0; `inside` masks v_sig and the count.
+        // vectorises it, reading the neighbours' fields with unit stride from the columns that gather_transpose
+        // writes from their records (not one hardware gather per field and pair).  Pairs beyond both kernels
+        // (q >= R) and coincident particles contribute exactly zero through F = 0 and 1/r := 0; `inside` masks v_sig
+        // and the count.
         const std::size_t count = list.count(a);
         const neighbours::list_index_t* nb;
         if constexpr (requires { list.begin(a); }) {
