@@ -34,12 +34,16 @@ std::string scratch(const std::string& name) {
 template <class PS>
 void require_identical(PS& a, PS& b) {
     REQUIRE(a.size() == b.size());
-    std::vector<std::pair<const char*, const void*>> left;
-    spmhd::io::for_each_particle_array(a, [&](const char* name, const auto& arr) { left.emplace_back(name, arr.data()); });
+    std::vector<std::pair<const void*, std::size_t>> left;  // data and size of each of a's arrays
+    spmhd::io::for_each_particle_array(a, [&](const char*, const auto& arr) {
+        left.emplace_back(arr.data(), std::size_t(arr.size()));
+    });
     std::size_t k = 0;
     spmhd::io::for_each_particle_array(b, [&](const char* name, const auto& arr) {
         INFO("array " << name);
-        CHECK(std::memcmp(left[k++].second, arr.data(), sizeof(double) * std::size_t(arr.size())) == 0);
+        const auto [data, size] = left[k++];
+        REQUIRE(size == std::size_t(arr.size()));
+        if (size > 0) CHECK(std::memcmp(data, arr.data(), sizeof(double) * size) == 0);  // (empty: data() may be null)
     });
     CHECK(a.fixed == b.fixed);
 }

@@ -58,7 +58,8 @@ spmhd::System<Phys> run(int threads) {
 /// Bitwise equality of two arrays of doubles (NaN-safe, -0 != +0).
 template <class A>
 bool same_bits(const A& x, const A& y) {
-    return x.size() == y.size() && std::memcmp(x.data(), y.data(), sizeof(double) * std::size_t(x.size())) == 0;
+    return x.size() == y.size() &&  // (an empty array's data() may be null, which memcmp must not get)
+           (x.size() == 0 || std::memcmp(x.data(), y.data(), sizeof(double) * std::size_t(x.size())) == 0);
 }
 
 template <class Sys>

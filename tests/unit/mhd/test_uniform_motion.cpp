@@ -36,7 +36,8 @@ spmhd::System<Phys> lattice(const spmhd::Vec<3>& v0) {
 
 template <class A>
 bool same_bits(const A& x, const A& y) {
-    return x.size() == y.size() && std::memcmp(x.data(), y.data(), sizeof(double) * std::size_t(x.size())) == 0;
+    return x.size() == y.size() &&  // (an empty array's data() may be null, which memcmp must not get)
+           (x.size() == 0 || std::memcmp(x.data(), y.data(), sizeof(double) * std::size_t(x.size())) == 0);
 }
 }  // namespace
 
