@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
-// Tree: particles sorted along a Morton curve into a 2^d-tree (binary tree, quadtree, octree) whose leaves are the
-// groups of the pair loops; neighbour candidates found per leaf by walking the tree.
+// Tree: particles sorted along a Morton curve into a tree of 2^d-way (octant) splits, fewer near the leaves, whose
+// leaves are the groups of the pair loops; neighbour candidates found per leaf by walking the tree.
 #pragma once
 
 #include "spmhd/core/box.hpp"
@@ -15,9 +15,10 @@
 
 namespace spmhd::neighbours {
 
-/// A 2^Dim-tree over the particles, rebuilt each step in O(N) (radix sort of Morton keys, then one pass that
-/// splits key ranges): every node holds a contiguous range of slots in Morton order and the bounding box of its
-/// particles; a leaf holds at most `leaf_size` particles (more only where keys coincide at the finest level).
+/// A tree over the particles, rebuilt each step in O(N) (radix sort of Morton keys, then one pass that splits key
+/// ranges into 2^Dim octants, or fewer children near the leaves, see split): every node holds a contiguous range of
+/// slots in Morton order and the bounding box of its particles; a leaf holds at most `leaf_size` particles (more
+/// only where keys coincide at the finest level).
 /// Queries are O(log N + candidates) whatever the density contrast, so clustered distributions cost about what
 /// uniform ones do.  Periodic directions are ghost-free: node distances use the minimum image of the centres, and
 /// the caller takes the minimum image of each separation (for_each_cell reports every periodic direction as
@@ -197,11 +198,16 @@ private:
         std::vector<index_t>().swap(index_tmp_);
     }
 
-    /// Make node `id` over slots [first, last) at tree depth `level`: a leaf, or 2^Dim key-range children.
-    void split(std::size_t id, std::size_t first, std::size_t last, int level, std::size_t parent) {
+    /// Make node `id` over slots [first, last), whose keys share their first `depth` bits: a leaf, or the children
+    /// given by the next w key bits, w <= Dim the most that leave children of at least leaf_size/2 particles on
+    /// average (each bit halves the node's cell in one direction, the directions in turn; w = Dim gives the 2^Dim
+    /// octants).  So leaves of a uniform distribution hold leaf_size/2 .. leaf_size particles whatever its alignment
+    /// with the cells: octant splits alone leave ~leaf_size/2^Dim in each child of a node a little larger than
+    /// leaf_size (e.g. ~3.8 on a 100^3 lattice).  Each child is a range of the Morton order and a box of the key grid.
+    void split(std::size_t id, std::size_t first, std::size_t last, int depth, std::size_t parent) {
         nodes_[id].first = first;
         nodes_[id].last = last;
-        if (last - first <= leaf_size_ || level >= bits) {
+        if (last - first <= leaf_size_ || depth >= Dim * bits) {
             std::array<Real, Dim> lo{}, hi{};
             lo.fill(std::numeric_limits<Real>::max());
             hi.fill(std::numeric_limits<Real>::lowest());
@@ -216,22 +222,26 @@ private:
             leaf_parent_.push_back(parent);
             return;
         }
-        // children: the ranges of equal Dim-bit digit at this level (keys are sorted, so they are contiguous)
-        const int shift = Dim * (bits - 1 - level);
+        // children: the ranges of equal value of the next `width` key bits (keys are sorted, so they are contiguous)
+        int width = 1;  // the most bits, up to Dim, that leave children of at least leaf_size/2 on average
+        while (width < Dim && (last - first) >= (std::size_t(1) << width) * leaf_size_) ++width;
+        width = std::min(width, Dim * bits - depth);
+        const int shift = Dim * bits - depth - width;
+        const std::uint64_t digit_mask = (std::uint64_t(1) << width) - 1;
         std::array<std::size_t, (1 << Dim) + 1> bound{};
         bound[0] = first;
-        for (int digit = 1; digit <= (1 << Dim); ++digit) {
+        for (int digit = 1; digit <= (1 << width); ++digit) {
             const auto it = std::partition_point(keys_.begin() + static_cast<std::ptrdiff_t>(bound[static_cast<std::size_t>(digit - 1)]),
                                                  keys_.begin() + static_cast<std::ptrdiff_t>(last), [&](std::uint64_t k) {
-                                                     return int((k >> shift) & ((1u << Dim) - 1)) < digit;
+                                                     return ((k >> shift) & digit_mask) < std::uint64_t(digit);
                                                  });
             bound[static_cast<std::size_t>(digit)] = static_cast<std::size_t>(it - keys_.begin());
         }
         int nonempty = 0;
-        for (int digit = 0; digit < (1 << Dim); ++digit)
+        for (int digit = 0; digit < (1 << width); ++digit)
             nonempty += bound[static_cast<std::size_t>(digit + 1)] > bound[static_cast<std::size_t>(digit)] ? 1 : 0;
         if (nonempty == 1) {  // all in one child: descend without making a node for it
-            split(id, first, last, level + 1, parent);
+            split(id, first, last, depth + width, parent);
             return;
         }
         const std::size_t child = nodes_.size();
@@ -239,9 +249,9 @@ private:
         nodes_[id].child = child;
         nodes_[id].children = nonempty;
         std::size_t c = child;
-        for (int digit = 0; digit < (1 << Dim); ++digit) {
+        for (int digit = 0; digit < (1 << width); ++digit) {
             const std::size_t a = bound[static_cast<std::size_t>(digit)], b = bound[static_cast<std::size_t>(digit + 1)];
-            if (b > a) split(c++, a, b, level + 1, id);
+            if (b > a) split(c++, a, b, depth + width, id);
         }
         std::array<Real, Dim> lo{}, hi{};
         lo.fill(std::numeric_limits<Real>::max());

@@ -3,7 +3,8 @@
 // periodic, 1D to 3D.  (1) every leaf box query returns a superset of the exact neighbours of every point in the box;
 // (2) the density pass's gather list at the converged h, and its completion to the symmetric list, equal the
 // brute-force lists at that h; (3) the tree is a partition of the particles into leaves of at most leaf_size;
-// (4) its groups are runs of whole leaves, merged where the leaves are small.
+// (4) its leaves hold leaf_size/2 .. leaf_size particles on a lattice not aligned with the box's halvings, and its groups
+// are runs of whole leaves.
 #include <catch2/catch.hpp>
 
 #include <spmhd/hydro.hpp>
@@ -153,35 +154,40 @@ TEST_CASE("Tree: nearly sorted input (insertion sort) gives the slot order of th
     REQUIRE(nearly.cell_count() == radix.cell_count());
 }
 
-TEST_CASE("Tree: the density pass's groups are runs of whole leaves, merged where the leaves are small",
-          "[neighbours][tree]") {
-    // a 20^3 lattice does not align with the octree's halvings of the box, so most leaves (<= 16) hold few particles
-    const int nx = 20, leaf = 16;
-    spmhd::ParticleData<3, 3> ps;
-    ps.resize(nx * nx * nx);
-    for (int i = 0; i < nx; ++i)
-        for (int j = 0; j < nx; ++j)
-            for (int k = 0; k < nx; ++k) {
-                const spmhd::index_t a = (i * nx + j) * nx + k;
-                ps.x(a, 0) = (i + 0.5) / nx; ps.x(a, 1) = (j + 0.5) / nx; ps.x(a, 2) = (k + 0.5) / nx;
-            }
-    const auto box = spmhd::Box<3>::fully_periodic(spmhd::Vec<3>::Zero(), spmhd::Vec<3>::Ones());
-    spmhd::neighbours::Tree<3> tree;
-    tree.build(box, ps.x, leaf);
-    std::set<std::size_t> leaf_starts;
-    for (spmhd::index_t c = 0; c < tree.cell_count(); ++c) leaf_starts.insert(tree.cell_begin(c));
-    std::size_t next = 0;
-    for (spmhd::index_t g = 0; g < tree.group_count(); ++g) {
-        REQUIRE(tree.group_begin(g) == next);               // a partition of the slots, in order,
-        REQUIRE(leaf_starts.count(tree.group_begin(g)) == 1);  // into whole leaves,
-        REQUIRE(tree.group_end(g) - tree.group_begin(g) <= std::size_t(leaf));  // no larger than a leaf may be
-        next = tree.group_end(g);
+TEST_CASE("Tree: leaves hold leaf_size/2 .. leaf_size particles whatever the lattice's alignment; the density pass's "
+          "groups are runs of whole leaves", "[neighbours][tree]") {
+    // a 20^3 lattice does not align with the halvings of the box: octant splits alone would leave ~3.5 particles in
+    // most leaves; a 16^3 lattice aligns (2x2x2 leaves)
+    const int leaf = 16;
+    for (const int nx : {20, 16}) {
+        spmhd::ParticleData<3, 3> ps;
+        ps.resize(nx * nx * nx);
+        for (int i = 0; i < nx; ++i)
+            for (int j = 0; j < nx; ++j)
+                for (int k = 0; k < nx; ++k) {
+                    const spmhd::index_t a = (i * nx + j) * nx + k;
+                    ps.x(a, 0) = (i + 0.5) / nx; ps.x(a, 1) = (j + 0.5) / nx; ps.x(a, 2) = (k + 0.5) / nx;
+                }
+        const auto box = spmhd::Box<3>::fully_periodic(spmhd::Vec<3>::Zero(), spmhd::Vec<3>::Ones());
+        spmhd::neighbours::Tree<3> tree;
+        tree.build(box, ps.x, leaf);
+        std::set<std::size_t> leaf_starts;
+        for (spmhd::index_t c = 0; c < tree.cell_count(); ++c) {
+            leaf_starts.insert(tree.cell_begin(c));
+            REQUIRE(tree.cell_end(c) - tree.cell_begin(c) <= std::size_t(leaf));
+        }
+        std::size_t next = 0;
+        for (spmhd::index_t g = 0; g < tree.group_count(); ++g) {
+            REQUIRE(tree.group_begin(g) == next);                  // a partition of the slots, in order,
+            REQUIRE(leaf_starts.count(tree.group_begin(g)) == 1);  // into whole leaves,
+            REQUIRE(tree.group_end(g) - tree.group_begin(g) <= std::size_t(leaf));  // no larger than a leaf may be
+            next = tree.group_end(g);
+        }
+        REQUIRE(next == static_cast<std::size_t>(ps.size()));
+        const double per_leaf = double(ps.size()) / double(tree.cell_count());
+        const double per_group = double(ps.size()) / double(tree.group_count());
+        INFO(nx << "^3: particles per leaf " << per_leaf << ", per group " << per_group);
+        CHECK(per_leaf >= 0.5 * leaf);  // 8 at 16^3; 11.8 at 20^3 (3.5 with octant splits only)
+        CHECK(per_group >= per_leaf);
     }
-    REQUIRE(next == static_cast<std::size_t>(ps.size()));
-    const double per_leaf = double(ps.size()) / double(tree.cell_count());
-    const double per_group = double(ps.size()) / double(tree.group_count());
-    INFO("particles per leaf " << per_leaf << ", per group " << per_group);
-    CHECK(per_leaf < 0.5 * leaf);     // the misalignment this is for (3.5 particles per leaf here)
-    CHECK(per_group > 2 * per_leaf);   // merged (7.8 per group here; a parent's leaves may hold fewer than
-    CHECK(per_group >= 0.45 * leaf);   // leaf_size/2 in all, so the mean stays just below it)
 }
