@@ -118,15 +118,53 @@ struct SlotFields {
     }
 };
 
-/// Fill c with every particle within `radius` of the box [lo, hi]: the tree's leaves near the box (consecutive
-/// slot ranges joined), then, per range, a vectorised distance test and a compaction of the particles that pass.
+/// Append to c the particles of one contiguous range of `len` (positions xs, indices, masses ms, velocities vs) whose
+/// minimum image (in c.image's directions) lies within sqrt(rr) of the box (centre, half): a vectorised distance
+/// test, then a compaction of the particles that pass.  c must have room for c.count + len (Candidates::reserve).
 template <int Dim, class Real>
-void collect_candidates(const neighbours::Tree<Dim, Real>& tree, const Box<Dim, Real>& box, const SlotFields<Dim, Real>& slots,
-                        const Vec<Dim, Real>& lo, const Vec<Dim, Real>& hi, Real radius, Candidates<Dim, Real>& c) {
+void append_within(const Box<Dim, Real>& box, const Vec<Dim, Real>& centre, const Vec<Dim, Real>& half, Real rr,
+                   std::size_t len, const std::type_identity_t<std::array<const Real*, Dim>>& xs, const index_t* index,
+                   const Real* ms, const std::type_identity_t<std::array<const Real*, Dim>>& vs,
+                   Candidates<Dim, Real>& c) {
+    Real* g2 = c.gap2.data();
+    for (int k = 0; k < Dim; ++k) {  // squared distance from each particle's image to the box
+        const Real* xk = xs[static_cast<std::size_t>(k)];
+        const Real ck = centre[k], hk = half[k], L = box.length(k), halfL = Real(0.5) * L;
+        const bool img = c.image[static_cast<std::size_t>(k)];
+#pragma omp simd
+        for (std::size_t j = 0; j < len; ++j) {
+            Real dk = ck - xk[j];
+            if (img) dk = dk > halfL ? dk - L : (dk < -halfL ? dk + L : dk);
+            const Real gap = std::max(Real(0), std::abs(dk) - hk);
+            g2[j] = (k == 0 ? Real(0) : g2[j]) + gap * gap;
+        }
+    }
+    simd::mask_less(g2, rr, len, c.mask.data());
+    const std::size_t n = c.count;
+    const std::size_t kept = simd::compress(index, len, c.mask.data(), c.index.data() + n);
+    simd::compress(ms, len, c.mask.data(), c.m.data() + n);
+    for (std::size_t k = 0; k < static_cast<std::size_t>(Dim); ++k) {
+        simd::compress(xs[k], len, c.mask.data(), c.x[k].data() + n);
+        simd::compress(vs[k], len, c.mask.data(), c.v[k].data() + n);
+    }
+    c.count = n + kept;
+}
+
+/// Start c as the (empty) candidates within `radius` of the box [lo, hi].
+template <int Dim, class Real>
+void begin_candidates(const Vec<Dim, Real>& lo, const Vec<Dim, Real>& hi, Real radius, Candidates<Dim, Real>& c) {
     c.count = 0;
     c.lo = lo;
     c.hi = hi;
     c.radius = radius;
+}
+
+/// Fill c with every particle within `radius` of the box [lo, hi]: the tree's leaves near the box (consecutive
+/// slot ranges joined), then append_within for each range.
+template <int Dim, class Real>
+void collect_candidates(const neighbours::Tree<Dim, Real>& tree, const Box<Dim, Real>& box, const SlotFields<Dim, Real>& slots,
+                        const Vec<Dim, Real>& lo, const Vec<Dim, Real>& hi, Real radius, Candidates<Dim, Real>& c) {
+    begin_candidates(lo, hi, radius, c);
     c.runs.clear();
     std::size_t total = 0;
     tree.for_each_cell(lo, hi, radius, [&](std::size_t first, std::size_t last, const std::array<Real, Dim>&,
@@ -138,33 +176,31 @@ void collect_candidates(const neighbours::Tree<Dim, Real>& tree, const Box<Dim, 
     });
     c.reserve(total);
     const Vec<Dim, Real> centre = Real(0.5) * (lo + hi), half = Real(0.5) * (hi - lo);
-    const Real rr = radius * radius;
     for (const auto& [first, last] : c.runs) {
-        const std::size_t len = last - first;
-        Real* g2 = c.gap2.data();
-        for (int k = 0; k < Dim; ++k) {  // squared distance from each particle's image to the box
-            const Real* xs = tree.sorted_x(k) + first;
-            const Real ck = centre[k], hk = half[k], L = box.length(k), halfL = Real(0.5) * L;
-            const bool img = c.image[static_cast<std::size_t>(k)];
-#pragma omp simd
-            for (std::size_t j = 0; j < len; ++j) {
-                Real dk = ck - xs[j];
-                if (img) dk = dk > halfL ? dk - L : (dk < -halfL ? dk + L : dk);
-                const Real gap = std::max(Real(0), std::abs(dk) - hk);
-                g2[j] = (k == 0 ? Real(0) : g2[j]) + gap * gap;
-            }
-        }
-        simd::mask_less(g2, rr, len, c.mask.data());
-        const std::size_t n = c.count;
-        const std::size_t kept = simd::compress(tree.order() + first, len, c.mask.data(), c.index.data() + n);
-        simd::compress(slots.m + first, len, c.mask.data(), c.m.data() + n);
+        std::array<const Real*, Dim> xs, vs;
         for (int k = 0; k < Dim; ++k) {
-            const auto kk = static_cast<std::size_t>(k);
-            simd::compress(tree.sorted_x(k) + first, len, c.mask.data(), c.x[kk].data() + n);
-            simd::compress(slots.v[kk] + first, len, c.mask.data(), c.v[kk].data() + n);
+            xs[static_cast<std::size_t>(k)] = tree.sorted_x(k) + first;
+            vs[static_cast<std::size_t>(k)] = slots.v[static_cast<std::size_t>(k)] + first;
         }
-        c.count = n + kept;
+        append_within(box, centre, half, radius * radius, last - first, xs, tree.order() + first, slots.m + first, vs, c);
     }
+}
+
+/// Fill c with the candidates of `from` within `radius` of the box [lo, hi], which lies inside from's box with
+/// radius <= from.radius: the particles collect_candidates would find (the same distance test), in the same order.
+template <int Dim, class Real>
+void filter_candidates(const Candidates<Dim, Real>& from, const Box<Dim, Real>& box, const Vec<Dim, Real>& lo,
+                       const Vec<Dim, Real>& hi, Real radius, Candidates<Dim, Real>& c) {
+    begin_candidates(lo, hi, radius, c);
+    c.image = from.image;
+    c.reserve(from.size());
+    std::array<const Real*, Dim> xs, vs;
+    for (std::size_t k = 0; k < static_cast<std::size_t>(Dim); ++k) {
+        xs[k] = from.x[k].data();
+        vs[k] = from.v[k].data();
+    }
+    const Vec<Dim, Real> centre = Real(0.5) * (lo + hi), half = Real(0.5) * (hi - lo);
+    append_within(box, centre, half, radius * radius, from.size(), xs, from.index.data(), from.m.data(), vs, c);
 }
 }  // namespace detail
 
@@ -180,11 +216,13 @@ void collect_candidates(const neighbours::Tree<Dim, Real>& tree, const Box<Dim, 
 /// unless `solve_fixed` (done once at set-up, so that they are in equilibrium with the free particles beside them).
 ///
 /// `grid` is the neighbours::Tree of the current positions; its groups (single leaves or runs of sibling leaves) are
-/// the groups here.
+/// the groups here, and its clusters (subtrees of a few groups) the units of work of the threads.
 /// Work is done per group: the candidates of all the group's particles (within 1.1 R h_max of its
 /// bounding box) are collected once into contiguous arrays, then each particle iterates on its own over them,
-/// so a converged particle costs nothing more.  The sums are vectorised loops with the h-dependent factors taken
-/// out, W = sigma/h^d f(q) and dW/dh = -sigma/h^(d+1) (d f + q f'); the self term is candidate r = 0.  A particle
+/// so a converged particle costs nothing more.  A cluster of several groups walks the tree once, for the candidates
+/// of its own bounding box, and each group takes its candidates from those (the same particles in the same order).
+/// The sums are vectorised loops with the h-dependent factors taken out, W = sigma/h^d f(q) and
+/// dW/dh = -sigma/h^(d+1) (d f + q f'); the self term is candidate r = 0.  A particle
 /// whose kernel outgrows the group's candidates collects its own (within 1.25 R h).  Each particle's sums run in
 /// the fixed candidate order, so the results do not depend on the number of threads.
 /// If `gather` is given it receives the gather list |r_ab| < R h_a at the converged h (in candidate order; fixed
@@ -212,29 +250,39 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
     neighbours::CsrAssembler& assemble = assembler ? *assembler : local_assembler;
     const bool lists = gather || assembler;  // record the gather list
     if (lists) assemble.reset(n);
-    const index_t ngroups = grid.group_count();
+    const index_t nclusters = grid.cluster_count();
     detail::SlotFields<Dim, Real> slots;  // in the calling thread's step scratch, kept between calls
     slots.fill(grid, ps, spmhd::detail::step_scratch<Real>(static_cast<std::size_t>(1 + Dim) * static_cast<std::size_t>(n)));
 
 #pragma omp parallel reduction(max : max_it) reduction(+ : tot_it, nsum)
     {
         // per OS thread, kept between calls (no allocation in a steady state)
-        thread_local detail::Candidates<Dim, Real> group, own;
+        thread_local detail::Candidates<Dim, Real> shared, group, own;
         neighbours::CsrAssembler::Buffer* out = lists ? &assemble.thread_buffer() : nullptr;
         neighbours::CsrAssembler::Tags* tags = lists ? &assemble.thread_tags() : nullptr;
-#pragma omp for schedule(dynamic, 4)
-        for (index_t g = 0; g < ngroups; ++g) {
-            const std::size_t first = grid.group_begin(g), last = grid.group_end(g);
-            if (first == last) continue;
-            Vec<Dim, Real> lo = Vec<Dim, Real>::Constant(std::numeric_limits<Real>::max()), hi = -lo;
+        struct Bounds {
+            Vec<Dim, Real> lo, hi;
+            Real radius;  // of the candidates: 1.1 R h_max (at most half the periodic box)
+        };
+        auto bounds = [&](std::size_t first, std::size_t last) {  // of the particles in slots [first, last)
+            Bounds b{Vec<Dim, Real>::Constant(std::numeric_limits<Real>::max()),
+                     Vec<Dim, Real>::Constant(std::numeric_limits<Real>::lowest()), Real(0)};
             Real hmax = 0;
             for (std::size_t j = first; j < last; ++j) {
                 const index_t a = grid.index_of(j);
-                lo = lo.cwiseMin(ps.pos(a));
-                hi = hi.cwiseMax(ps.pos(a));
+                b.lo = b.lo.cwiseMin(ps.pos(a));
+                b.hi = b.hi.cwiseMax(ps.pos(a));
                 hmax = std::max(hmax, ps.h[a]);
             }
-            detail::collect_candidates(grid, box, slots, lo, hi, std::min(Real(1.1) * R * hmax, half_box), group);
+            b.radius = std::min(Real(1.1) * R * hmax, half_box);
+            return b;
+        };
+        auto process_group = [&](index_t g, bool share) {
+            const std::size_t first = grid.group_begin(g), last = grid.group_end(g);
+            if (first == last) return;
+            const Bounds b = bounds(first, last);
+            if (share) detail::filter_candidates(shared, box, b.lo, b.hi, b.radius, group);
+            else detail::collect_candidates(grid, box, slots, b.lo, b.hi, b.radius, group);
 
             for (std::size_t slot = first; slot < last; ++slot) {
                 const index_t a = grid.index_of(slot);
@@ -424,6 +472,17 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
                 ps.shear2[a] = (S.array() * S.array()).sum();
                 emit(h);
             }
+        };
+#pragma omp for schedule(dynamic, 1)
+        for (index_t k = 0; k < nclusters; ++k) {
+            const index_t g_first = grid.cluster_group_begin(k), g_last = grid.cluster_group_end(k);
+            const bool share = g_last - g_first > 1;  // candidates found once for the cluster, then filtered per group
+            if (share) {
+                const Bounds b = bounds(grid.group_begin(g_first), grid.group_end(g_last - 1));
+                // a margin of round-off, so that each group's filter sees every particle its own query would find
+                detail::collect_candidates(grid, box, slots, b.lo, b.hi, b.radius * (Real(1) + Real(1e-10)), shared);
+            }
+            for (index_t g = g_first; g < g_last; ++g) process_group(g, share);
         }
     }
     if (first_fail < n) throw PhysicsError("spmhd::compute_density: " + fail_message);

@@ -73,9 +73,11 @@ public:
         leaves_.clear();
         leaf_parent_.clear();
         group_first_.clear();
+        cluster_first_.clear();
+        cluster_group_first_.clear();
         if (n == 0) return;
         nodes_.push_back(Node{});
-        split(0, 0, static_cast<std::size_t>(n), 0, no_parent);
+        split(0, 0, static_cast<std::size_t>(n), 0, no_parent, std::numeric_limits<std::size_t>::max());
         make_groups();
     }
 
@@ -88,6 +90,20 @@ public:
     index_t group_count() const noexcept { return group_first_.empty() ? 0 : static_cast<index_t>(group_first_.size()) - 1; }
     std::size_t group_begin(index_t g) const noexcept { return group_first_[static_cast<std::size_t>(g)]; }
     std::size_t group_end(index_t g) const noexcept { return group_first_[static_cast<std::size_t>(g) + 1]; }
+    /// Number of clusters: cluster k holds the groups [cluster_group_begin(k), cluster_group_end(k)), the groups of
+    /// the largest subtree of at most cluster_size() particles that holds them (or of a single leaf), so that
+    /// neighbour candidates found once for a cluster serve each of its groups.  Clusters partition the groups in order.
+    index_t cluster_count() const noexcept {
+        return cluster_group_first_.empty() ? 0 : static_cast<index_t>(cluster_group_first_.size()) - 1;
+    }
+    index_t cluster_group_begin(index_t k) const noexcept {
+        return cluster_group_first_[static_cast<std::size_t>(k)];
+    }
+    index_t cluster_group_end(index_t k) const noexcept {
+        return cluster_group_first_[static_cast<std::size_t>(k) + 1];
+    }
+    /// The most particles in a cluster of several groups: 4 leaf_size (a lattice's 4x4x4 block of eight 2x2x2 leaves).
+    std::size_t cluster_size() const noexcept { return 4 * leaf_size_; }
     /// Slot j holds particle index_of(j); order() is that permutation (particles along the Morton curve).
     index_t index_of(std::size_t j) const noexcept { return index_[j]; }
     const index_t* order() const noexcept { return index_.data(); }
@@ -204,9 +220,12 @@ private:
     /// octants).  So leaves of a uniform distribution hold leaf_size/2 .. leaf_size particles whatever its alignment
     /// with the cells: octant splits alone leave ~leaf_size/2^Dim in each child of a node a little larger than
     /// leaf_size (e.g. ~3.8 on a 100^3 lattice).  Each child is a range of the Morton order and a box of the key grid.
-    void split(std::size_t id, std::size_t first, std::size_t last, int depth, std::size_t parent) {
+    /// `parent_count` is the parent's particle count: the first node of at most cluster_size() starts a cluster.
+    void split(std::size_t id, std::size_t first, std::size_t last, int depth, std::size_t parent,
+               std::size_t parent_count) {
         nodes_[id].first = first;
         nodes_[id].last = last;
+        if (last - first <= cluster_size() && parent_count > cluster_size()) cluster_first_.push_back(first);
         if (last - first <= leaf_size_ || depth >= Dim * bits) {
             std::array<Real, Dim> lo{}, hi{};
             lo.fill(std::numeric_limits<Real>::max());
@@ -241,7 +260,7 @@ private:
         for (int digit = 0; digit < (1 << width); ++digit)
             nonempty += bound[static_cast<std::size_t>(digit + 1)] > bound[static_cast<std::size_t>(digit)] ? 1 : 0;
         if (nonempty == 1) {  // all in one child: descend without making a node for it
-            split(id, first, last, depth + width, parent);
+            split(id, first, last, depth + width, parent, std::min(parent_count, last - first));  // (one cluster start)
             return;
         }
         const std::size_t child = nodes_.size();
@@ -251,7 +270,7 @@ private:
         std::size_t c = child;
         for (int digit = 0; digit < (1 << width); ++digit) {
             const std::size_t a = bound[static_cast<std::size_t>(digit)], b = bound[static_cast<std::size_t>(digit + 1)];
-            if (b > a) split(c++, a, b, depth + width, id);
+            if (b > a) split(c++, a, b, depth + width, id, last - first);
         }
         std::array<Real, Dim> lo{}, hi{};
         lo.fill(std::numeric_limits<Real>::max());
@@ -274,19 +293,27 @@ private:
     std::vector<std::size_t> leaves_;
     std::vector<std::size_t> leaf_parent_;  ///< the node each leaf is a child of
     std::vector<std::size_t> group_first_;  ///< first slot of each group, then n
+    std::vector<std::size_t> cluster_first_;  ///< first slot of each cluster (split's order: increasing)
+    std::vector<index_t> cluster_group_first_;  ///< first group of each cluster, then the group count
     static constexpr std::size_t no_parent = std::numeric_limits<std::size_t>::max();
 
-    /// Groups: runs of sibling leaves, merged while the group has fewer than leaf_size/2 particles and stays within
-    /// leaf_size.  Where the lattice does not align with the octree (e.g. 100^3 particles) many leaves hold only a
-    /// few particles; merging siblings keeps the density pass's groups near leaf_size/2 .. leaf_size particles.
+    /// Groups: runs of sibling leaves of one cluster, merged while the group has fewer than leaf_size/2 particles and
+    /// stays within leaf_size (leaves of a distribution that is not uniform may hold few particles); then the first
+    /// group of each cluster.
     void make_groups() {
         const std::size_t min_group = std::max<std::size_t>(leaf_size_ / 2, 1);
-        std::size_t open = 0;  // particles in the group being built
+        std::size_t open = 0;     // particles in the group being built
+        std::size_t cluster = 0;  // clusters begun so far
         for (std::size_t i = 0; i < leaves_.size(); ++i) {
             const Node& leaf = nodes_[leaves_[i]];
             const std::size_t count = leaf.last - leaf.first;
-            const bool join = i > 0 && leaf_parent_[i] == leaf_parent_[i - 1] && open < min_group &&
+            const bool new_cluster = cluster < cluster_first_.size() && cluster_first_[cluster] == leaf.first;
+            const bool join = i > 0 && !new_cluster && leaf_parent_[i] == leaf_parent_[i - 1] && open < min_group &&
                               open + count <= leaf_size_;
+            if (new_cluster) {
+                cluster_group_first_.push_back(static_cast<index_t>(group_first_.size()));
+                ++cluster;
+            }
             if (join) {
                 open += count;
             } else {
@@ -294,7 +321,8 @@ private:
                 open = count;
             }
         }
-        group_first_.push_back(nodes_.empty() ? 0 : nodes_[0].last);
+        group_first_.push_back(nodes_[0].last);
+        cluster_group_first_.push_back(static_cast<index_t>(group_first_.size()) - 1);
     }
 };
 

@@ -191,3 +191,37 @@ TEST_CASE("Tree: leaves hold leaf_size/2 .. leaf_size particles whatever the lat
         CHECK(per_group >= per_leaf);
     }
 }
+
+TEST_CASE("Tree: clusters are runs of whole groups in order, of at most cluster_size particles when they hold several",
+          "[neighbours][tree]") {
+    for (const int nx : {16, 20}) {
+        spmhd::ParticleData<3, 3> ps;
+        ps.resize(nx * nx * nx);
+        for (int i = 0; i < nx; ++i)
+            for (int j = 0; j < nx; ++j)
+                for (int k = 0; k < nx; ++k) {
+                    const spmhd::index_t a = (i * nx + j) * nx + k;
+                    ps.x(a, 0) = (i + 0.5) / nx; ps.x(a, 1) = (j + 0.5) / nx; ps.x(a, 2) = (k + 0.5) / nx;
+                }
+        const auto box = spmhd::Box<3>::fully_periodic(spmhd::Vec<3>::Zero(), spmhd::Vec<3>::Ones());
+        spmhd::neighbours::Tree<3> tree;
+        tree.build(box, ps.x, 16);
+        REQUIRE(tree.cluster_size() == 64);
+        spmhd::index_t next = 0;
+        std::size_t shared = 0;  // groups in clusters of several
+        for (spmhd::index_t k = 0; k < tree.cluster_count(); ++k) {
+            const spmhd::index_t g0 = tree.cluster_group_begin(k), g1 = tree.cluster_group_end(k);
+            REQUIRE(g0 == next);
+            REQUIRE(g1 > g0);
+            if (g1 - g0 > 1) {
+                REQUIRE(tree.group_end(g1 - 1) - tree.group_begin(g0) <= tree.cluster_size());
+                shared += std::size_t(g1 - g0);
+            }
+            next = g1;
+        }
+        REQUIRE(next == tree.group_count());
+        INFO(nx << "^3: " << tree.cluster_count() << " clusters of " << tree.group_count() << " groups");
+        if (nx == 16) CHECK(tree.cluster_count() * 8 == tree.group_count());  // 4x4x4 blocks of eight 2x2x2 leaves
+        CHECK(double(shared) >= 0.5 * double(tree.group_count()));             // most groups share their cluster's walk
+    }
+}
