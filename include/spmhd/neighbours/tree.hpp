@@ -160,15 +160,37 @@ private:
         }
     }
 
+    /// The Morton key: bit b of cell coordinate d at bit Dim b + d.
     std::uint64_t key(const Positions& x, index_t i) const noexcept {
         std::uint64_t k = 0;
         constexpr std::uint64_t top = (std::uint64_t(1) << bits) - 1;
         for (int d = 0; d < Dim; ++d) {
             const Real q = (x(i, d) - origin_[static_cast<std::size_t>(d)]) * scale_[static_cast<std::size_t>(d)];
             const std::uint64_t c = q <= 0 ? 0 : q >= Real(top) ? top : static_cast<std::uint64_t>(q);
-            for (int b = 0; b < bits; ++b) k |= ((c >> b) & 1u) << (Dim * b + d);  // interleave: bit b of d
+            k |= spread(c) << d;
         }
         return k;
+    }
+
+    /// The low `bits` bits of c moved to bits 0, Dim, 2 Dim, ... (shift-and-mask steps, each doubling the gaps).
+    static constexpr std::uint64_t spread(std::uint64_t c) noexcept {
+        if constexpr (Dim == 1) {
+            return c;
+        } else if constexpr (Dim == 2) {
+            c &= 0x3fffffffu;
+            c = (c | c << 16) & 0x0000ffff0000ffffu;
+            c = (c | c << 8) & 0x00ff00ff00ff00ffu;
+            c = (c | c << 4) & 0x0f0f0f0f0f0f0f0fu;
+            c = (c | c << 2) & 0x3333333333333333u;
+            return (c | c << 1) & 0x5555555555555555u;
+        } else {
+            c &= 0xfffffu;
+            c = (c | c << 32) & 0x001f00000000ffffu;
+            c = (c | c << 16) & 0x001f0000ff0000ffu;
+            c = (c | c << 8) & 0x100f00f00f00f00fu;
+            c = (c | c << 4) & 0x10c30c30c30c30c3u;
+            return (c | c << 2) & 0x1249249249249249u;
+        }
     }
 
     /// Stable insertion sort of (keys_, index_) by key that gives up (returns false, the arrays partly sorted)

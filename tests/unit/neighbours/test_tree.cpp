@@ -11,7 +11,9 @@
 #include <spmhd/kernel.hpp>
 #include <spmhd/neighbours.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <random>
 #include <set>
 #include <vector>
@@ -224,4 +226,46 @@ TEST_CASE("Tree: clusters are runs of whole groups in order, of at most cluster_
         if (nx == 16) CHECK(tree.cluster_count() * 8 == tree.group_count());  // 4x4x4 blocks of eight 2x2x2 leaves
         CHECK(double(shared) >= 0.5 * double(tree.group_count()));             // most groups share their cluster's walk
     }
+}
+
+namespace {
+/// Morton order by a plain bit loop: cell coordinate c_d = floor(x_d 2^bits) in the periodic unit box, bit b of c_d
+/// at bit Dim b + d of the key; ties in index order.
+template <int Dim>
+std::vector<spmhd::index_t> reference_morton_order(const Eigen::Array<double, Eigen::Dynamic, Dim>& x) {
+    constexpr int bits = spmhd::neighbours::Tree<Dim>::bits;
+    std::vector<std::pair<std::uint64_t, spmhd::index_t>> keyed;
+    for (spmhd::index_t i = 0; i < x.rows(); ++i) {
+        std::uint64_t key = 0;
+        for (int d = 0; d < Dim; ++d) {
+            const auto c = static_cast<std::uint64_t>(std::ldexp(x(i, d), bits));
+            for (int b = 0; b < bits; ++b) key |= ((c >> b) & 1u) << (Dim * b + d);
+        }
+        keyed.emplace_back(key, i);
+    }
+    std::sort(keyed.begin(), keyed.end());
+    std::vector<spmhd::index_t> order;
+    for (const auto& [key, i] : keyed) order.push_back(i);
+    return order;
+}
+
+template <int Dim>
+void check_morton_order() {
+    std::mt19937_64 rng(17 + Dim);
+    std::uniform_real_distribution<double> uni(0, 1);
+    Eigen::Array<double, Eigen::Dynamic, Dim> x(3000, Dim);
+    for (spmhd::index_t i = 0; i < x.rows(); ++i)
+        for (int d = 0; d < Dim; ++d) x(i, d) = uni(rng);
+    const auto box = spmhd::Box<Dim>::fully_periodic(spmhd::Vec<Dim>::Zero(), spmhd::Vec<Dim>::Ones());
+    spmhd::neighbours::Tree<Dim> tree;
+    tree.build(box, x);
+    const auto expected = reference_morton_order<Dim>(x);
+    for (std::size_t j = 0; j < expected.size(); ++j) REQUIRE(tree.index_of(j) == expected[j]);
+}
+}  // namespace
+
+TEST_CASE("Tree: slots follow the Morton curve of the key grid (bit-loop reference), 1D to 3D", "[neighbours][tree]") {
+    check_morton_order<1>();
+    check_morton_order<2>();
+    check_morton_order<3>();
 }
