@@ -3,6 +3,7 @@
 #pragma once
 
 #include "spmhd/core/box.hpp"
+#include "spmhd/core/cache_line.hpp"
 #include "spmhd/core/compiler.hpp"
 #include "spmhd/core/errors.hpp"
 #include "spmhd/core/uninitialised.hpp"
@@ -89,31 +90,31 @@ public:
 #endif
         if (buffers_.size() < static_cast<std::size_t>(threads)) buffers_.resize(static_cast<std::size_t>(threads));
         if (tags_.size() < static_cast<std::size_t>(threads)) tags_.resize(static_cast<std::size_t>(threads));
-        for (auto& b : buffers_) b.clear();
-        for (auto& t : tags_) t.clear();
+        for (auto& b : buffers_) b.value.clear();
+        for (auto& t : tags_) t.value.clear();
         where_.resize(static_cast<std::size_t>(n));  // every particle records its slot once, so no clearing
     }
     /// One thread's buffer: resize() leaves new entries unwritten.
     using Buffer = uninitialised_vector<list_index_t>;
     /// The calling thread's buffer (inside the parallel region).
-    Buffer& thread_buffer() { return buffers_[static_cast<std::size_t>(thread())]; }
+    Buffer& thread_buffer() { return buffers_[static_cast<std::size_t>(thread())].value; }
     /// Optional per-pair tags beside the indices (the same positions in the calling thread's tag buffer): the density
     /// pass writes q8 = floor(256 r_ab^2 / (R h_a)^2), which lets extra_pairs skip the pairs that are surely inside
     /// the neighbour's kernel.
     using Tags = uninitialised_vector<std::uint8_t>;
-    Tags& thread_tags() { return tags_[static_cast<std::size_t>(thread())]; }
+    Tags& thread_tags() { return tags_[static_cast<std::size_t>(thread())].value; }
     /// True when every pair has its tag.
     bool tagged() const noexcept {
         bool any = false;
         for (std::size_t t = 0; t < buffers_.size(); ++t) {
-            if (t >= tags_.size() || tags_[t].size() != buffers_[t].size()) return false;
-            any = any || !buffers_[t].empty();
+            if (t >= tags_.size() || tags_[t].value.size() != buffers_[t].value.size()) return false;
+            any = any || !buffers_[t].value.empty();
         }
         return any;
     }
     const std::uint8_t* tags(index_t a) const noexcept {
         const Slot& s = where_[static_cast<std::size_t>(a)];
-        return tags_[static_cast<std::size_t>(s.thread)].data() + s.first;
+        return tags_[static_cast<std::size_t>(s.thread)].value.data() + s.first;
     }
     /// Particle a's neighbours are thread_buffer()[first, first + count) of the calling thread.
     void record(index_t a, std::size_t first, std::size_t count) {
@@ -124,12 +125,12 @@ public:
     std::size_t count(index_t a) const noexcept { return where_[static_cast<std::size_t>(a)].count; }
     const list_index_t* begin(index_t a) const noexcept {
         const Slot& s = where_[static_cast<std::size_t>(a)];
-        return buffers_[static_cast<std::size_t>(s.thread)].data() + s.first;
+        return buffers_[static_cast<std::size_t>(s.thread)].value.data() + s.first;
     }
     const list_index_t* end(index_t a) const noexcept { return begin(a) + count(a); }
     std::size_t pairs() const noexcept {
         std::size_t p = 0;
-        for (const auto& b : buffers_) p += b.size();
+        for (const auto& b : buffers_) p += b.value.size();
         return p;
     }
 
@@ -143,7 +144,7 @@ public:
 #pragma omp parallel for schedule(static)
         for (std::size_t a = 0; a < n; ++a) {
             const Slot& s = where_[a];
-            const auto src = buffers_[static_cast<std::size_t>(s.thread)].begin() + static_cast<std::ptrdiff_t>(s.first);
+            const auto src = buffers_[static_cast<std::size_t>(s.thread)].value.begin() + static_cast<std::ptrdiff_t>(s.first);
             std::copy(src, src + static_cast<std::ptrdiff_t>(s.count), list.index.begin() + static_cast<std::ptrdiff_t>(list.offset[a]));
         }
     }
@@ -162,8 +163,9 @@ private:
         return 0;
 #endif
     }
-    std::vector<Buffer> buffers_;
-    std::vector<Tags> tags_;
+    // each thread resizes its own buffers once or twice a particle: on separate cache lines, not sharing one
+    std::vector<CacheLinePadded<Buffer>> buffers_;
+    std::vector<CacheLinePadded<Tags>> tags_;
     std::vector<Slot> where_;
 };
 
@@ -269,7 +271,7 @@ inline CsrList transpose(const CsrList& l) {
 
 /// Scratch of extra_pairs() and symmetric_from_gather(), kept between calls so that a steady state allocates nothing.
 struct ListWorkspace {
-    std::vector<std::vector<std::pair<list_index_t, list_index_t>>> extras;  ///< per thread: (b, a) pairs
+    std::vector<CacheLinePadded<std::vector<std::pair<list_index_t, list_index_t>>>> extras;  ///< per thread: (b, a)
     std::vector<std::size_t> fill;
 };
 
@@ -326,7 +328,7 @@ void extra_pairs(const List& g, const Box<Dim, Real>& box, const Eigen::Array<Re
             threads = nt;
             if (ws.extras.size() < static_cast<std::size_t>(nt)) ws.extras.resize(static_cast<std::size_t>(nt));
         }
-        auto& mine = ws.extras[static_cast<std::size_t>(tid)];
+        auto& mine = ws.extras[static_cast<std::size_t>(tid)].value;
         mine.clear();
         std::vector<std::uint8_t> outside;  // per neighbour: 1 when a lies outside b's own kernel
         const index_t lo = n * tid / nt, hi = n * (tid + 1) / nt;
@@ -369,12 +371,12 @@ void extra_pairs(const List& g, const Box<Dim, Real>& box, const Eigen::Array<Re
     }
     extra.offset.assign(static_cast<std::size_t>(n) + 1, 0);
     for (int t = 0; t < threads; ++t)
-        for (const auto& e : ws.extras[static_cast<std::size_t>(t)]) ++extra.offset[static_cast<std::size_t>(e.first) + 1];
+        for (const auto& e : ws.extras[static_cast<std::size_t>(t)].value) ++extra.offset[static_cast<std::size_t>(e.first) + 1];
     for (std::size_t a = 1; a < extra.offset.size(); ++a) extra.offset[a] += extra.offset[a - 1];
     extra.index.resize(extra.offset.back());
     ws.fill.assign(extra.offset.begin(), extra.offset.end() - 1);
     for (int t = 0; t < threads; ++t)  // in thread order, each in increasing a: extra(b) in increasing a
-        for (const auto& e : ws.extras[static_cast<std::size_t>(t)]) extra.index[ws.fill[e.first]++] = e.second;
+        for (const auto& e : ws.extras[static_cast<std::size_t>(t)].value) extra.index[ws.fill[e.first]++] = e.second;
 }
 
 namespace detail {
