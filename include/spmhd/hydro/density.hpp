@@ -160,10 +160,12 @@ void begin_candidates(const Vec<Dim, Real>& lo, const Vec<Dim, Real>& hi, Real r
 }
 
 /// Fill c with every particle within `radius` of the box [lo, hi]: the tree's leaves near the box (consecutive
-/// slot ranges joined), then append_within for each range.
+/// slot ranges joined), then append_within for each range.  Returns false, with c empty and nothing copied, when
+/// those leaves hold more than `limit` particles.
 template <int Dim, class Real>
-void collect_candidates(const neighbours::Tree<Dim, Real>& tree, const Box<Dim, Real>& box, const SlotFields<Dim, Real>& slots,
-                        const Vec<Dim, Real>& lo, const Vec<Dim, Real>& hi, Real radius, Candidates<Dim, Real>& c) {
+bool collect_candidates(const neighbours::Tree<Dim, Real>& tree, const Box<Dim, Real>& box, const SlotFields<Dim, Real>& slots,
+                        const Vec<Dim, Real>& lo, const Vec<Dim, Real>& hi, Real radius, Candidates<Dim, Real>& c,
+                        std::size_t limit = std::numeric_limits<std::size_t>::max()) {
     begin_candidates(lo, hi, radius, c);
     c.runs.clear();
     std::size_t total = 0;
@@ -174,6 +176,7 @@ void collect_candidates(const neighbours::Tree<Dim, Real>& tree, const Box<Dim, 
         if (!c.runs.empty() && c.runs.back().second == first) c.runs.back().second = last;
         else c.runs.emplace_back(first, last);
     });
+    if (total > limit) return false;
     c.reserve(total);
     const Vec<Dim, Real> centre = Real(0.5) * (lo + hi), half = Real(0.5) * (hi - lo);
     for (const auto& [first, last] : c.runs) {
@@ -184,6 +187,7 @@ void collect_candidates(const neighbours::Tree<Dim, Real>& tree, const Box<Dim, 
         }
         append_within(box, centre, half, radius * radius, last - first, xs, tree.order() + first, slots.m + first, vs, c);
     }
+    return true;
 }
 
 /// Fill c with the candidates of `from` within `radius` of the box [lo, hi], which lies inside from's box with
@@ -476,11 +480,15 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
 #pragma omp for schedule(dynamic, 1)
         for (index_t k = 0; k < nclusters; ++k) {
             const index_t g_first = grid.cluster_group_begin(k), g_last = grid.cluster_group_end(k);
-            const bool share = g_last - g_first > 1;  // candidates found once for the cluster, then filtered per group
+            bool share = g_last - g_first > 1;  // candidates found once for the cluster, then filtered per group
             if (share) {
-                const Bounds b = bounds(grid.group_begin(g_first), grid.group_end(g_last - 1));
-                // a margin of round-off, so that each group's filter sees every particle its own query would find
-                detail::collect_candidates(grid, box, slots, b.lo, b.hi, b.radius * (Real(1) + Real(1e-10)), shared);
+                const std::size_t first = grid.group_begin(g_first), last = grid.group_end(g_last - 1);
+                const Bounds b = bounds(first, last);
+                // a margin of round-off, so that each group's filter sees every particle its own query would find.
+                // Not shared where the cluster's leaves hold more than 128 candidates per member (10-40 in a uniform
+                // region): beside a much denser region, where the groups' own queries find far fewer.
+                share = detail::collect_candidates(grid, box, slots, b.lo, b.hi, b.radius * (Real(1) + Real(1e-10)),
+                                                   shared, 128 * (last - first));
             }
             for (index_t g = g_first; g < g_last; ++g) process_group(g, share);
         }
