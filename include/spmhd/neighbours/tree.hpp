@@ -23,8 +23,9 @@ namespace spmhd::neighbours {
 /// uniform ones do.  Periodic directions are ghost-free: node distances use the minimum image of the centres, and
 /// the caller takes the minimum image of each separation (for_each_cell reports every periodic direction as
 /// `full`, with shift 0), which is valid while radii stay below half the box.
-/// The density pass (hydro::compute_density) uses group_count/group_begin/group_end (runs of sibling leaves), index_of,
-/// order, sorted_x and for_each_cell.
+/// The density pass (hydro::compute_density) uses group_count/group_begin/group_end (runs of sibling leaves), the
+/// clusters of groups (cluster_count/cluster_group_begin/cluster_group_end), index_of, order, sorted_x and
+/// for_each_cell.
 template <int Dim, class Real = double>
 class Tree {
 public:
