@@ -342,6 +342,22 @@ private:
         }
     }
 
+    /// True when v, written bare, is a TOML number whose value reads back as this very text: an integer that fits in
+    /// 64 bits, written as std::to_string writes it, or a float written as detail::number writes it (so not e.g.
+    /// "5.", "007" or a 55-digit integer, which are not TOML numbers or not representable).
+    static bool reads_back_as_number(const std::string& v) {
+        try {
+            if (v.find_first_of(".eE") == std::string::npos) {
+                std::size_t used = 0;
+                const long long i = std::stoll(v, &used);
+                return used == v.size() && std::to_string(i) == v;
+            }
+            return detail::number(std::stod(v)) == v;
+        } catch (const std::exception&) {
+            return false;  // out of range or not a number
+        }
+    }
+
     std::string toml_literal(const std::string& name, const std::string& v) const {
         const auto it = values_.find(name);
         const Kind k = it != values_.end() ? it->second.kind : Kind::text;
@@ -353,7 +369,7 @@ private:
         bool numeric = false;
         try { std::stod(v, &used); numeric = used == v.size() && !v.empty() && v.find_first_not_of("0123456789+-.eE") == std::string::npos; }
         catch (const std::exception&) {}
-        if (numeric && (opt == nullptr || opt->choices.empty() || name == "dim")) return v;
+        if (numeric && (opt == nullptr || opt->choices.empty() || name == "dim") && reads_back_as_number(v)) return v;
         // a TOML basic string: quote, backslash and the control characters escaped (a string from a --config file
         // may hold any of them)
         std::string q = "\"";
