@@ -342,17 +342,14 @@ private:
         }
     }
 
-    /// True when v, written bare, is a TOML number whose value reads back as this very text: an integer that fits in
-    /// 64 bits, written as std::to_string writes it, or a float written as detail::number writes it (so not e.g.
-    /// "5.", "007" or a 55-digit integer, which are not TOML numbers or not representable).
+    /// False for an integer literal (no '.', 'e' or 'E') that does not read back as a TOML integer: beyond 64 bits
+    /// (e.g. a 55-digit string) or not as std::to_string writes it (e.g. "007"); such text is printed quoted.
     static bool reads_back_as_number(const std::string& v) {
+        if (v.find_first_of(".eE") != std::string::npos) return true;  // a float
         try {
-            if (v.find_first_of(".eE") == std::string::npos) {
-                std::size_t used = 0;
-                const long long i = std::stoll(v, &used);
-                return used == v.size() && std::to_string(i) == v;
-            }
-            return detail::number(std::stod(v)) == v;
+            std::size_t used = 0;
+            const long long i = std::stoll(v, &used);
+            return used == v.size() && std::to_string(i) == v;
         } catch (const std::exception&) {
             return false;  // out of range or not a number
         }
