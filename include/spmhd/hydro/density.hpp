@@ -35,6 +35,7 @@ struct DensityStats {
     index_t max_iterations = 0;     ///< worst number of iterations of any particle
     index_t total_iterations = 0;   ///< summed over particles
     index_t neighbour_sum = 0;      ///< sum of the gather neighbour counts (r < R h_a), self excluded
+    index_t split_groups = 0;       ///< groups whose members collected their own candidates (beside denser regions)
 };
 
 namespace detail {
@@ -70,25 +71,46 @@ struct Candidates {
     Vec<Dim, Real> lo, hi;
     std::size_t count = 0;
 
+    std::size_t most = 0;  ///< the most candidates reserved since the last release_excess()
+
     std::size_t size() const noexcept { return count; }
-    /// Make room for n candidates and the compaction's slack (sizes only grow: steady state allocates nothing).
+
+    /// Make room for n candidates and the compaction's slack (sizes grow by doubling: a steady state allocates
+    /// nothing).
     void reserve(std::size_t n) {
         n += simd::compress_slack;
+        most = std::max(most, n);
         if (n <= index.size()) return;
-        n = std::max(n, 2 * index.size());
+        resize_columns(std::max(n, 2 * index.size()));
+    }
+    /// Give back the room beyond twice the most candidates reserved since the last call, e.g. what an h iteration
+    /// from a poor first guess needed at set-up (at 1000:1 clustering, 10^5 candidates for a particle beside the
+    /// dense region), so that the steps keep only what they use (and at least 4096, some 400 KB in 3D).
+    void release_excess() {
+        const std::size_t keep = std::max<std::size_t>(most, 4096);
+        if (index.size() > 2 * keep) {
+            resize_columns(keep);
+            auto shrink = [](auto& col) { col.shrink_to_fit(); };
+            shrink(index); shrink(m); shrink(r2); shrink(gap2); shrink(mask);
+            for (std::size_t k = 0; k < static_cast<std::size_t>(Dim); ++k) { shrink(x[k]); shrink(v[k]); shrink(d[k]); }
+        }
+        most = 0;
+    }
+    /// True when every particle within `reach` of xa is among the candidates.
+    bool covers(const Vec<Dim, Real>& xa, Real reach) const noexcept {
+        return reach <= radius && (xa.array() >= lo.array()).all() && (xa.array() <= hi.array()).all();
+    }
+
+private:
+    void resize_columns(std::size_t n) {
         index.resize(n);
         m.resize(n);
         r2.resize(n);
         gap2.resize(n);
         mask.resize(simd::mask_bytes(n));
-        for (int k = 0; k < Dim; ++k) {
-            const auto kk = static_cast<std::size_t>(k);
-            x[kk].resize(n); v[kk].resize(n); d[kk].resize(n);
+        for (std::size_t k = 0; k < static_cast<std::size_t>(Dim); ++k) {
+            x[k].resize(n); v[k].resize(n); d[k].resize(n);
         }
-    }
-    /// True when every particle within `reach` of xa is among the candidates.
-    bool covers(const Vec<Dim, Real>& xa, Real reach) const noexcept {
-        return reach <= radius && (xa.array() >= lo.array()).all() && (xa.array() <= hi.array()).all();
     }
 };
 
@@ -249,7 +271,7 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
     DensityStats stats;
     index_t first_fail = n;
     std::string fail_message;
-    index_t max_it = 0, tot_it = 0, nsum = 0;
+    index_t max_it = 0, tot_it = 0, nsum = 0, split = 0;
     neighbours::CsrAssembler local_assembler;
     neighbours::CsrAssembler& assemble = assembler ? *assembler : local_assembler;
     const bool lists = gather || assembler;  // record the gather list
@@ -258,7 +280,7 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
     detail::SlotFields<Dim, Real> slots;  // in the calling thread's step scratch, kept between calls
     slots.fill(grid, ps, spmhd::detail::step_scratch<Real>(static_cast<std::size_t>(1 + Dim) * static_cast<std::size_t>(n)));
 
-#pragma omp parallel reduction(max : max_it) reduction(+ : tot_it, nsum)
+#pragma omp parallel reduction(max : max_it) reduction(+ : tot_it, nsum, split)
     {
         // per OS thread, kept between calls (no allocation in a steady state)
         thread_local detail::Candidates<Dim, Real> shared, group, own;
@@ -285,8 +307,12 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
             const std::size_t first = grid.group_begin(g), last = grid.group_end(g);
             if (first == last) return;
             const Bounds b = bounds(first, last);
+            // Beside a much denser region the group's box, widened by 1.1 R h_max, takes in a large part of that
+            // region (tens of thousands of candidates at 1000:1): where its leaves hold more than 128 candidates per
+            // member, each member collects its own (ensure below, within 1.25 R h_a), which find far fewer.
             if (share) detail::filter_candidates(shared, box, b.lo, b.hi, b.radius, group);
-            else detail::collect_candidates(grid, box, slots, b.lo, b.hi, b.radius, group);
+            else if (!detail::collect_candidates(grid, box, slots, b.lo, b.hi, b.radius, group, 128 * (last - first)))
+                group.radius = Real(-1), ++split;  // covers no member
 
             for (std::size_t slot = first; slot < last; ++slot) {
                 const index_t a = grid.index_of(slot);
@@ -492,12 +518,16 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
             }
             for (index_t g = g_first; g < g_last; ++g) process_group(g, share);
         }
+        shared.release_excess();
+        group.release_excess();
+        own.release_excess();
     }
     if (first_fail < n) throw PhysicsError("spmhd::compute_density: " + fail_message);
     if (gather) assemble.finish(*gather);
     stats.max_iterations = max_it;
     stats.total_iterations = tot_it;
     stats.neighbour_sum = nsum;
+    stats.split_groups = split;
     return stats;
 }
 

@@ -6,6 +6,8 @@
 
 #include <spmhd/spmhd.hpp>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace {
@@ -41,6 +43,40 @@ TEMPLATE_TEST_CASE_SIG("density and h are consistent and solve the summation", "
     CHECK(worst_h < 1e-12);
     CHECK(worst_omega < 1e-3);
     CHECK(sys.density_stats().max_iterations <= 10);
+}
+
+TEST_CASE("at a 1000:1 density contrast h and rho solve the summation, also where groups beside the dense region "
+          "collect their members' candidates one by one", "[density]") {
+    // a sparse 12^3 lattice with a cube of side 0.1 holding a 12^3 lattice (1000 times denser) at its centre: a
+    // sparse group's candidate region (1.1 R h_max = 0.22 around it) takes in the whole cube
+    Gas<3> phys{};
+    spmhd::ParticleData<3, 3> ps;
+    const int nb = 12;
+    const double m = 1.0 / (nb * nb * nb), rho_b = 1.0;
+    const std::array<spmhd::index_t, 3> n{nb, nb, nb};
+    spmhd::setup::add_lattice(ps, spmhd::Vec<3>::Zero(), n, spmhd::Vec<3>::Constant(1.0 / nb), m, rho_b, 1.0, phys.hfact);
+    spmhd::setup::add_lattice(ps, spmhd::Vec<3>::Constant(0.45), n, spmhd::Vec<3>::Constant(0.1 / nb), m,
+                              1000 * rho_b, 1.0, phys.hfact);
+    const auto box = spmhd::Box<3>::fully_periodic(spmhd::Vec<3>::Zero(), spmhd::Vec<3>::Ones());
+    spmhd::System<Gas<3>> sys(phys, box, std::move(ps));
+    const auto& p = sys.particles();
+    CHECK(sys.density_stats().split_groups > 0);
+    double worst_sum = 0, worst_h = 0, rho_min = 1e30, rho_max = 0;
+    for (spmhd::index_t a = 0; a < p.size(); ++a) {
+        double sum = 0;
+        for (spmhd::index_t b = 0; b < p.size(); ++b) {  // brute force over everything
+            spmhd::Vec<3> d = p.pos(a) - p.pos(b);
+            box.minimum_image(d);
+            sum += p.m[b] * spmhd::kernel::w<spmhd::kernel::CubicSpline, 3>(d.norm(), p.h[a]);
+        }
+        worst_sum = std::max(worst_sum, std::abs(sum - p.rho[a]) / p.rho[a]);
+        worst_h = std::max(worst_h, std::abs(p.h[a] - phys.hfact * std::cbrt(p.m[a] / p.rho[a])) / p.h[a]);
+        rho_min = std::min(rho_min, p.rho[a]);
+        rho_max = std::max(rho_max, p.rho[a]);
+    }
+    CHECK(worst_sum < 9e-4);
+    CHECK(worst_h < 1e-12);
+    CHECK(rho_max / rho_min > 500);  // the contrast is resolved
 }
 
 TEST_CASE("an h iteration that cannot converge names the particle", "[density][errors]") {
