@@ -77,8 +77,12 @@ struct ParticleData {
 
     /// Resize every field to n particles; new entries are zero (not fixed).
     void resize(index_t n) {
-        auto grow = [n](auto& col) { col.conservativeResize(n, Eigen::NoChange); };
         const index_t old = size();
+        auto grow = [n, old](auto& col) {  // a released field (0 rows) comes back as zeros
+            const bool released = col.rows() == 0 && old > 0;
+            col.conservativeResize(n, Eigen::NoChange);
+            if (released) col.setZero();
+        };
         grow(x); grow(v); grow(m); grow(h); grow(u); grow(alpha);
         grow(rho); grow(omega); grow(P); grow(cs); grow(divv); grow(shear2); grow(a); grow(du); grow(vsig);
         grow(switch_sum); grow(divv_prev); grow(w_self);
@@ -105,6 +109,12 @@ struct ParticleData {
         J.resize(0, Eigen::NoChange);
         D.resize(0, Eigen::NoChange);
         eta.resize(0);
+    }
+    /// Free the Euler potentials alpha_E and beta_E (0 rows), which a solver without divb::EulerPotentials never
+    /// reads (System does this for such solvers: 16 bytes per particle).  resize() gives them rows again.
+    void release_euler_potentials() {
+        euler_alpha.resize(0);
+        euler_beta.resize(0);
     }
 
     /// Reorder every field: particle j becomes the particle order[j] was (order: a permutation of 0 .. size()-1).

@@ -23,8 +23,9 @@ template <class... Ts>
 }  // namespace detail
 
 /// Every per-particle field the System reads has one row per particle (a hand-built ParticleData may not: use
-/// ParticleData::resize).
-template <int Dim, int VDim, class Real>
+/// ParticleData::resize); the Euler potentials only where they give B (a solver without them releases them, so
+/// another System may be built from its particles).
+template <bool EulerPotentials = true, int Dim, int VDim, class Real>
 void field_sizes(const ParticleData<Dim, VDim, Real>& ps) {
     const index_t n = ps.size();
     auto rows = [&](const char* name, index_t r) {
@@ -33,7 +34,10 @@ void field_sizes(const ParticleData<Dim, VDim, Real>& ps) {
     rows("x", ps.x.rows()); rows("v", ps.v.rows()); rows("h", ps.h.rows()); rows("u", ps.u.rows());
     rows("alpha", ps.alpha.rows()); rows("rho", ps.rho.rows()); rows("omega", ps.omega.rows());
     rows("B", ps.B.rows()); rows("Bevol", ps.Bevol.rows()); rows("alphaB", ps.alphaB.rows()); rows("psi", ps.psi.rows());
-    rows("euler_alpha", ps.euler_alpha.rows()); rows("euler_beta", ps.euler_beta.rows());
+    if constexpr (EulerPotentials) {
+        rows("euler_alpha", ps.euler_alpha.rows());
+        rows("euler_beta", ps.euler_beta.rows());
+    }
     rows("fixed", static_cast<index_t>(ps.fixed.size()));
 }
 
@@ -127,7 +131,7 @@ index_t system_input(const Phys& phys, const Box<Dim, Real>& box, ParticleData<D
     phys.validate();
     box.validate();
     if (ps.size() == 0) detail::fail("no particles");
-    field_sizes(ps);
+    field_sizes<Phys::euler_potentials>(ps);
     for (index_t a = 0; a < ps.size(); ++a)
         particle_fields<Phys::eos_type::evolves_energy, Phys::euler_potentials>(ps, a);
     const index_t wrapped = positions(box, ps, Real(Phys::kernel_type::support));

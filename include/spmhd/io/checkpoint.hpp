@@ -139,6 +139,7 @@ void restore(Sys& sys, const Checkpoint<Sys::dim, Sys::vdim>& ck, const std::str
                         " particles, this run set up " + std::to_string(sys.particles().size()));
     sys.particles() = ck.particles;
     if constexpr (!Sys::physics_type::nonideal) sys.particles().release_nonideal_fields();  // as System's constructor
+    if constexpr (!Sys::physics_type::euler_potentials) sys.particles().release_euler_potentials();
     sys.restore_step_state({ck.state.time, ck.state.timestep, ck.state.parabolic_timestep, long(ck.state.steps)});
 }
 

@@ -53,6 +53,7 @@ public:
         : phys_(std::move(physics)), box_(box), ps_(std::move(particles)) {
         wrapped_ = validate::system_input(phys_, box_, ps_);  // hook: the checks live in core/validate.hpp
         if constexpr (!Phys::nonideal) ps_.release_nonideal_fields();  // never read without non-ideal terms
+        if constexpr (!Phys::euler_potentials) ps_.release_euler_potentials();  // nor these without Euler potentials
         // boundary particles: h, rho and Omega from the same summation as their free neighbours, once, then frozen
         if (std::any_of(ps_.fixed.begin(), ps_.fixed.end(), [](std::uint8_t f) { return f != 0; })) {
             const auto B0 = ps_.B;

@@ -78,6 +78,12 @@ void check_continuation(Make make, int n, const std::string& file) {
     } else {
         CHECK(resumed.particles().J.rows() == resumed.particles().size());
     }
+    if constexpr (!decltype(first)::physics_type::euler_potentials) {
+        CHECK(first.particles().euler_alpha.rows() == 0);
+        CHECK(resumed.particles().euler_beta.rows() == 0);
+    } else {
+        CHECK(resumed.particles().euler_alpha.rows() == resumed.particles().size());
+    }
     CHECK(resumed.time() == first.time());
     CHECK(resumed.timestep() == first.timestep());
     CHECK(resumed.steps() == long(n));
