@@ -11,11 +11,13 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <utility>
 #include <vector>
 
 namespace spmhd::neighbours {
 
-/// A tree over the particles, rebuilt each step in O(N) (radix sort of Morton keys, then one pass that splits key
+/// A tree over the particles, rebuilt each step in O(N) (Morton keys sorted from the last build's order, or by radix
+/// passes, then one pass that splits key
 /// ranges into 2^Dim octants, or fewer children near the leaves, see split): every node holds a contiguous range of
 /// slots in Morton order and the bounding box of its particles; a leaf holds at most `leaf_size` particles (more
 /// only where keys coincide at the finest level).
@@ -47,23 +49,28 @@ public:
             const Real span = hi > lo ? hi - lo : Real(1);
             scale_[static_cast<std::size_t>(k)] = Real(std::uint64_t(1) << bits) / span;
         }
-        // Morton keys, radix-sorted (stable, so equal keys keep index order: deterministic)
+        // Morton keys, sorted by (key, index): deterministic, whatever order they start in
+        const bool reorder = ordered_ && index_.size() == static_cast<std::size_t>(n);  // index_: the last order
+        ordered_ = false;
         keys_.resize(static_cast<std::size_t>(n));
         index_.resize(static_cast<std::size_t>(n));
-        auto fill_keys = [&] {
+        auto fill_keys = [&](bool in_last_order) {
 #pragma omp parallel for schedule(static)
             for (index_t i = 0; i < n; ++i) {
-                keys_[static_cast<std::size_t>(i)] = key(x, i);
-                index_[static_cast<std::size_t>(i)] = i;
+                const auto s = static_cast<std::size_t>(i);
+                if (!in_last_order) index_[s] = i;
+                keys_[s] = key(x, index_[s]);
             }
         };
-        fill_keys();
-        // Particles stored along the curve (setup::sort_along_morton_curve) stay nearly sorted as they move: then an
-        // insertion sort, O(N + displacements), replaces the 8 radix passes; both are stable, so the order is the same.
-        if (!insertion_sort(8 * keys_.size())) {
-            fill_keys();
+        // In the last build's order the keys are nearly sorted (the particles moved a little): then a local sort
+        // that sets the few far movers aside, O(N), replaces the 8 radix passes (stable, from index order)
+        fill_keys(reorder);
+        ordered_by_radix_ = !sort_nearly_sorted();
+        if (ordered_by_radix_) {
+            fill_keys(false);
             radix_sort();
         }
+        ordered_ = true;
         for (int k = 0; k < Dim; ++k) {
             auto& xk = sorted_x_[static_cast<std::size_t>(k)];
             xk.resize(static_cast<std::size_t>(n));
@@ -81,6 +88,12 @@ public:
         split(0, 0, static_cast<std::size_t>(n), 0, no_parent, std::numeric_limits<std::size_t>::max());
         make_groups();
     }
+
+    /// Particles the last build's sort set aside as far movers along the curve (see sort_nearly_sorted; 0 after
+    /// the radix passes, which a build takes when the particles are not nearly in its last order or in index order).
+    std::size_t far_movers() const noexcept { return ordered_by_radix_ ? 0 : aside_.size(); }
+    /// Whether the last build sorted by radix passes (the first build, or after large rearrangements).
+    bool sorted_by_radix() const noexcept { return ordered_by_radix_; }
 
     /// Number of leaves; leaf c holds the slots [cell_begin(c), cell_end(c)), in Morton order.
     index_t cell_count() const noexcept { return static_cast<index_t>(leaves_.size()); }
@@ -194,23 +207,60 @@ private:
         }
     }
 
-    /// Stable insertion sort of (keys_, index_) by key that gives up (returns false, the arrays partly sorted)
-    /// once more than `budget` elements have been moved.
-    bool insertion_sort(std::size_t budget) {
-        std::size_t moved = 0;
-        for (std::size_t i = 1; i < keys_.size(); ++i) {
+    /// Sort (keys_, index_) by (key, index) where they are nearly in that order, in O(N): each element moves back
+    /// by insertion at most `reach` places; one that belongs further back, or that later elements pushed up more
+    /// than `pushes` times (it belongs further ahead), is set aside: a particle that crossed the boundary of a large
+    /// cell, whose key moved far along the curve.  Those few are sorted and merged back.  Gives up (returns false,
+    /// the arrays no longer a permutation) once more than N/16 are set aside.
+    bool sort_nearly_sorted() {
+        constexpr std::size_t reach = 16;
+        constexpr std::uint8_t pushes = 8;
+        const std::size_t n = keys_.size();
+        auto before = [](std::uint64_t ka, index_t ia, std::uint64_t kb, index_t ib) {
+            return ka < kb || (ka == kb && ia < ib);
+        };
+        aside_.clear();
+        pushed_.resize(n);
+        std::array<std::pair<std::uint64_t, index_t>, reach> moving;
+        std::size_t m = 0;  // keys_[0, m): sorted, from elements [0, i)
+        for (std::size_t i = 0; i < n; ++i) {
             const std::uint64_t k = keys_[i];
-            if (!(k < keys_[i - 1])) continue;
             const index_t id = index_[i];
-            std::size_t j = i;
-            for (; j > 0 && k < keys_[j - 1]; --j) {
-                keys_[j] = keys_[j - 1];
-                index_[j] = index_[j - 1];
+            if (m == 0 || !before(k, id, keys_[m - 1], index_[m - 1])) {
+                keys_[m] = k, index_[m] = id, pushed_[m] = 0, ++m;
+                continue;
             }
-            keys_[j] = k;
-            index_[j] = id;
-            moved += i - j;
-            if (moved > budget) return false;
+            std::size_t j = m - 1;  // insert at j, within reach
+            while (j > 0 && m - j < reach && before(k, id, keys_[j - 1], index_[j - 1])) --j;
+            if (j > 0 && before(k, id, keys_[j - 1], index_[j - 1])) {
+                aside_.emplace_back(k, id);  // belongs further back
+            } else {
+                const std::size_t up = m - j;
+                std::array<std::uint8_t, reach> count;
+                for (std::size_t r = 0; r < up; ++r) {
+                    moving[r] = {keys_[j + r], index_[j + r]};
+                    count[r] = static_cast<std::uint8_t>(pushed_[j + r] + 1);
+                }
+                keys_[j] = k, index_[j] = id, pushed_[j] = 0, m = j + 1;
+                for (std::size_t r = 0; r < up; ++r) {
+                    if (count[r] > pushes) aside_.push_back(moving[r]);  // belongs further ahead
+                    else keys_[m] = moving[r].first, index_[m] = moving[r].second, pushed_[m] = count[r], ++m;
+                }
+            }
+            if (16 * aside_.size() > n) return false;
+        }
+        std::sort(aside_.begin(), aside_.end(),
+                  [&](const auto& a, const auto& b) { return before(a.first, a.second, b.first, b.second); });
+        std::size_t a = m, b = aside_.size(), w = n;  // merge from the back
+        while (b > 0) {
+            --w;
+            if (a > 0 && before(aside_[b - 1].first, aside_[b - 1].second, keys_[a - 1], index_[a - 1])) {
+                --a;
+                keys_[w] = keys_[a], index_[w] = index_[a];
+            } else {
+                --b;
+                keys_[w] = aside_[b].first, index_[w] = aside_[b].second;
+            }
         }
         return true;
     }
@@ -311,6 +361,10 @@ private:
     std::size_t leaf_size_ = 16;
     std::vector<std::uint64_t> keys_, key_tmp_;
     std::vector<index_t> index_, index_tmp_;
+    bool ordered_ = false;           ///< index_ holds the order of the last build
+    bool ordered_by_radix_ = false;  ///< the last build took the radix passes
+    std::vector<std::pair<std::uint64_t, index_t>> aside_;  ///< sort_nearly_sorted: elements set aside
+    std::vector<std::uint8_t> pushed_;                      ///< sort_nearly_sorted: times each was pushed up
     std::array<std::vector<Real>, Dim> sorted_x_;
     std::vector<Node> nodes_;
     std::vector<std::size_t> leaves_;

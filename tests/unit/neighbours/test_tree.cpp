@@ -156,6 +156,36 @@ TEST_CASE("Tree: nearly sorted input (insertion sort) gives the slot order of th
     REQUIRE(nearly.cell_count() == radix.cell_count());
 }
 
+TEST_CASE("Tree: a rebuild after the particles moved, a few far along the curve, gives the order of a fresh build",
+          "[neighbours][tree]") {
+    const auto box = spmhd::Box<3>::fully_periodic(spmhd::Vec<3>::Zero(), spmhd::Vec<3>::Ones());
+    auto ps = make_cloud<3>(4000, false, 23);  // random memory order
+    spmhd::neighbours::Tree<3> tree;
+    tree.build(box, ps.x);
+    REQUIRE(tree.sorted_by_radix());
+    // every particle moves by up to 1/100 of the mean spacing; 40 cross the mid-planes (far along the curve),
+    // both ways
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> uni(-1.0, 1.0);
+    const double step = 0.01 / std::cbrt(4000.0);
+    for (spmhd::index_t a = 0; a < ps.size(); ++a)
+        for (int k = 0; k < 3; ++k) ps.x(a, k) = box.wrap(k, ps.x(a, k) + step * uni(rng));
+    for (spmhd::index_t a = 0; a < 40; ++a) {
+        const int k = int(a % 3);
+        ps.x(a * 97, k) = box.wrap(k, ps.x(a * 97, k) + (a % 2 ? 0.5 : -0.5));
+    }
+    tree.build(box, ps.x);
+    spmhd::neighbours::Tree<3> fresh;  // from the random memory order: radix passes
+    fresh.build(box, ps.x);
+    REQUIRE(fresh.sorted_by_radix());
+    CHECK_FALSE(tree.sorted_by_radix());
+    CHECK(tree.far_movers() >= 20);  // the crossers (some of them belong further back, others further ahead)
+    CHECK(tree.far_movers() <= 200);
+    for (std::size_t j = 0; j < static_cast<std::size_t>(ps.size()); ++j) REQUIRE(tree.index_of(j) == fresh.index_of(j));
+    REQUIRE(tree.cell_count() == fresh.cell_count());
+    REQUIRE(tree.group_count() == fresh.group_count());
+}
+
 TEST_CASE("Tree: leaves hold leaf_size/2 .. leaf_size particles whatever the lattice's alignment; the density pass's "
           "groups are runs of whole leaves", "[neighbours][tree]") {
     // a 20^3 lattice does not align with the halvings of the box: octant splits alone would leave ~3.5 particles in
