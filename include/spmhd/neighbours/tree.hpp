@@ -17,10 +17,9 @@
 namespace spmhd::neighbours {
 
 /// A tree over the particles, rebuilt each step in O(N) (Morton keys sorted from the last build's order, or by radix
-/// passes, then one pass that splits key
-/// ranges into 2^Dim octants, or fewer children near the leaves, see split): every node holds a contiguous range of
-/// slots in Morton order and the bounding box of its particles; a leaf holds at most `leaf_size` particles (more
-/// only where keys coincide at the finest level).
+/// passes, then one pass that splits key ranges into 2^Dim octants, or fewer children near the leaves, see split):
+/// every node holds a contiguous range of slots in Morton order and the bounding box of its particles; a leaf holds
+/// at most `leaf_size` particles (more only where keys coincide at the finest level).
 /// Queries are O(log N + candidates) whatever the density contrast, so clustered distributions cost about what
 /// uniform ones do.  Periodic directions are ghost-free: node distances use the minimum image of the centres, and
 /// the caller takes the minimum image of each separation (for_each_cell reports every periodic direction as
