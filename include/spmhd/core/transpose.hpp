@@ -52,6 +52,22 @@ inline void transpose8x8(const __m512d r[8], __m512d c[8]) noexcept {
         c[field[i] + 4] = _mm512_permutex2var_pd(u[i], high, u[i + 4]);
     }
 }
+
+/// The 8 x 4 block of 4 fields of records 0 .. 7, given as z[i] = (record i's 4 fields, record i + 4's), into c
+/// (column k = field k of the 8 records): unpack pairs, then gather each column's halves (8 shuffles).
+inline void transpose8x4(const __m512d z[4], __m512d c[4]) noexcept {
+    __m512d t[4];
+    const __mmask8 all = 0xFF;  // (zero-masking forms, as above)
+    for (int i = 0; i < 2; ++i) {
+        t[2 * i] = _mm512_maskz_unpacklo_pd(all, z[2 * i], z[2 * i + 1]);      // r0[0] r1[0] r0[2] r1[2] r4[0] ...
+        t[2 * i + 1] = _mm512_maskz_unpackhi_pd(all, z[2 * i], z[2 * i + 1]);  // r0[1] r1[1] r0[3] r1[3] r4[1] ...
+    }
+    const __m512i even = _mm512_set_epi64(13, 12, 5, 4, 9, 8, 1, 0), odd = _mm512_set_epi64(15, 14, 7, 6, 11, 10, 3, 2);
+    c[0] = _mm512_permutex2var_pd(t[0], even, t[2]);
+    c[2] = _mm512_permutex2var_pd(t[0], odd, t[2]);
+    c[1] = _mm512_permutex2var_pd(t[1], even, t[3]);
+    c[3] = _mm512_permutex2var_pd(t[1], odd, t[3]);
+}
 #endif
 }  // namespace detail
 
@@ -66,11 +82,20 @@ void gather_transpose(const Real* records, std::size_t stride, const Index* inde
             const Real* row[8];
             for (std::size_t l = 0; l < 8; ++l)  // a partial last group repeats its first record
                 row[l] = records + static_cast<std::size_t>(index[j0 + l < count ? j0 + l : j0]) * stride;
-            for (std::size_t k0 = 0; k0 < fields; k0 += 8) {
+            std::size_t k0 = 0;
+            for (; k0 + 4 < fields; k0 += 8) {  // blocks of 8 fields while more than 4 remain
                 __m512d r[8], c[8];
                 for (std::size_t l = 0; l < 8; ++l) r[l] = _mm512_loadu_pd(row[l] + k0);
                 detail::transpose8x8(r, c);
                 for (std::size_t k = 0; k < 8 && k0 + k < fields; ++k) _mm512_storeu_pd(columns[k0 + k] + j0, c[k]);
+            }
+            if (k0 < fields) {  // the last 1 to 4 fields
+                __m512d z[4], c[4];
+                for (std::size_t l = 0; l < 4; ++l)  // record l's 4 fields in the low half, record l + 4's above
+                    z[l] = _mm512_mask_broadcast_f64x4(_mm512_maskz_loadu_pd(0x0F, row[l] + k0), 0xF0,
+                                                       _mm256_loadu_pd(row[l + 4] + k0));
+                detail::transpose8x4(z, c);
+                for (std::size_t k = 0; k < 4 && k0 + k < fields; ++k) _mm512_storeu_pd(columns[k0 + k] + j0, c[k]);
             }
         }
         return;
