@@ -7,6 +7,7 @@
 #include "spmhd/core/compress.hpp"
 #include "spmhd/core/errors.hpp"
 #include "spmhd/core/particles.hpp"
+#include "spmhd/core/aligned_allocator.hpp"
 #include "spmhd/core/step_scratch.hpp"
 #include "spmhd/kernel/evaluate.hpp"
 #include "spmhd/neighbours/neighbour_list.hpp"
@@ -58,13 +59,14 @@ std::string h_failure_message(index_t a, const Vec<Dim, Real>& xa, int iteration
 /// pair takes the minimum image.  Also per-candidate scratch for one member at a time.
 template <int Dim, class Real>
 struct Candidates {
-    std::vector<index_t> index;
-    std::array<std::vector<Real>, Dim> x, v;
-    std::vector<Real> m;
-    std::vector<Real> r2;                 ///< scratch: |r_ab|^2 for the current member a
-    std::array<std::vector<Real>, Dim> d;  ///< scratch: r_ab for the current member a
-    std::vector<std::uint8_t> mask;       ///< scratch: one bit per candidate (simd::compress)
-    std::vector<Real> gap2;               ///< scratch of collect_candidates: squared distance to the group's box
+    // (each column starts on a cache line: the kernel sums' vector loads from element 0 then never straddle two)
+    line_aligned_vector<index_t> index;
+    std::array<line_aligned_vector<Real>, Dim> x, v;
+    line_aligned_vector<Real> m;
+    line_aligned_vector<Real> r2;                 ///< scratch: |r_ab|^2 for the current member a
+    std::array<line_aligned_vector<Real>, Dim> d;  ///< scratch: r_ab for the current member a
+    line_aligned_vector<std::uint8_t> mask;       ///< scratch: one bit per candidate (simd::compress)
+    line_aligned_vector<Real> gap2;               ///< scratch of collect_candidates: squared distance to the group's box
     std::vector<std::pair<std::size_t, std::size_t>> runs;  ///< scratch of collect_candidates: slot ranges
     std::array<bool, Dim> image{};
     Real radius = 0;

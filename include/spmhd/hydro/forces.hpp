@@ -2,6 +2,7 @@
 // The force loop: pressure force and work with grad-h terms, plus every dissipation term, in gather form.
 #pragma once
 
+#include "spmhd/core/aligned_allocator.hpp"
 #include "spmhd/core/box.hpp"
 #include "spmhd/core/compiler.hpp"
 #include "spmhd/core/particles.hpp"
@@ -68,6 +69,9 @@ struct NeighbourRecord {
     static constexpr std::size_t x = 0, h = 3, v = 4, m = 7, rho = 8, omega = 9, P = 10, cs = 11, u = 12, alpha = 13,
                                  divv = 14, B = 15, alphaB = 18, psi = 19, D = 20;
     static constexpr std::size_t fields = Phys::nonideal_in_force_loop ? 23 : Phys::magnetic ? 20 : 15;
+    /// Records start every 4 numbers (32 bytes: 4 doubles) on a cache-line-aligned array, so that the transpose's
+    /// 64- and 32-byte loads of a record straddle at most half as many lines as from malloc's 16-byte alignment.
+    static constexpr std::size_t stride = (fields + 3) / 4 * 4;
 
     template <int Dim, int VDim, class Real>
     static void fill(const ParticleData<Dim, VDim, Real>& ps, index_t b, Real* rec) noexcept {
@@ -125,14 +129,14 @@ ForceStats compute_forces(const Phys& phys, const Box<Dim, Real>& box, ParticleD
                           c_gB = 14, columns = 23;
     // every particle's neighbour record, in the calling thread's step scratch
     using Rec = detail::NeighbourRecord<Phys>;
-    const std::size_t record_end = static_cast<std::size_t>(n) * Rec::fields;
+    const std::size_t record_end = static_cast<std::size_t>(n) * Rec::stride;
     Real* const records = spmhd::detail::step_scratch<Real>(record_end + simd::transpose_slack);
 #pragma omp parallel for schedule(static)
-    for (index_t b = 0; b < n; ++b) Rec::fill(ps, b, records + static_cast<std::size_t>(b) * Rec::fields);
+    for (index_t b = 0; b < n; ++b) Rec::fill(ps, b, records + static_cast<std::size_t>(b) * Rec::stride);
     std::fill(records + record_end, records + record_end + simd::transpose_slack, Real(0));
 #pragma omp parallel reduction(+ : npairs)
     {
-    std::vector<Real> scratch, nb_fields;  // pair columns; the neighbours' records as columns
+    line_aligned_vector<Real> scratch, nb_fields;  // pair columns; the neighbours' records as columns (whole lines)
     std::vector<neighbours::list_index_t> nb_scratch;  // a's neighbours, where the list keeps them in parts
 #pragma omp for schedule(dynamic, 64)
     for (index_t slot = 0; slot < n; ++slot) {
@@ -202,7 +206,7 @@ ForceStats compute_forces(const Phys& phys, const Box<Dim, Real>& box, ParticleD
         if (nb_fields.size() < Rec::fields * stride) nb_fields.resize(Rec::fields * stride);
         Real* f[Rec::fields];  // f[field][j]: field of neighbour nb[j]
         for (std::size_t c = 0; c < Rec::fields; ++c) f[c] = nb_fields.data() + c * stride;
-        simd::gather_transpose(records, Rec::fields, nb, count, Rec::fields, f);
+        simd::gather_transpose(records, Rec::stride, nb, count, Rec::fields, f);
         SPMHD_IVDEP
         for (std::size_t j = 0; j < count; ++j) {
             const index_t b = nb[j];
