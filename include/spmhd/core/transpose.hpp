@@ -13,18 +13,23 @@
 
 namespace spmhd::simd {
 
-/// Columns are written in whole groups of 8: column k is written up to index roundup8(count) - 1, and each record is
-/// read in blocks of 8 fields, i.e. up to field roundup8(fields) - 1 (into the next record, so a record array ends
-/// with `transpose_slack` readable elements after its last record).
+/// Columns are written in whole groups of 8: column k is written up to index roundup8(count) - 1, the entries past
+/// count repeating the last group's first record (so that a loop over whole groups computes with real values there),
+/// and each record is read in blocks of up to 8 fields, i.e. up to field roundup8(fields) - 1 (into the next record,
+/// so a record array ends with `transpose_slack` readable elements after its last record).
 inline constexpr std::size_t transpose_slack = 8;
 
 namespace detail {
 template <class Real, class Index>
 void gather_transpose_scalar(const Real* records, std::size_t stride, const Index* index, std::size_t count,
                              std::size_t fields, Real* const* columns) noexcept {
-    for (std::size_t k = 0; k < fields; ++k)
+    const std::size_t padded = (count + 7) / 8 * 8, last_group = count / 8 * 8;
+    for (std::size_t k = 0; k < fields; ++k) {
         for (std::size_t j = 0; j < count; ++j)
             columns[k][j] = records[static_cast<std::size_t>(index[j]) * stride + k];
+        for (std::size_t j = count; j < padded; ++j)
+            columns[k][j] = records[static_cast<std::size_t>(index[last_group]) * stride + k];
+    }
 }
 
 #if defined(SPMHD_TRANSPOSE_AVX512)

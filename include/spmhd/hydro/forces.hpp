@@ -4,6 +4,7 @@
 
 #include "spmhd/core/aligned_allocator.hpp"
 #include "spmhd/core/box.hpp"
+#include "spmhd/core/column_sums.hpp"
 #include "spmhd/core/compiler.hpp"
 #include "spmhd/core/particles.hpp"
 #include "spmhd/core/step_scratch.hpp"
@@ -45,20 +46,15 @@ Real fast_speed(Real cs2, Real vA2, Real Bn2_over_rho) noexcept {
     const Real s = cs2 + vA2;
     return std::sqrt(Real(0.5) * (s + std::sqrt(std::max(Real(0), s * s - Real(4) * cs2 * Bn2_over_rho))));
 }
-/// sum_j c[j], j < n, as a vectorised reduction (lane-wise partial sums in a fixed order: deterministic for a given n).
-template <class Real>
-Real column_sum(const Real* c, std::size_t n) noexcept {
-    Real s = 0;
-#pragma omp simd reduction(+ : s)
-    for (std::size_t j = 0; j < n; ++j) s += c[j];
-    return s;
-}
-/// max(0, max_j c[j]), j < n.
+/// max(0, max_j c[j]), j < n; c is read in whole groups of 8, up to index roundup8(n) - 1 (the entries past n are
+/// left out).
 template <class Real>
 Real column_max(const Real* c, std::size_t n) noexcept {
-    Real m = 0;
-    for (std::size_t j = 0; j < n; ++j) m = c[j] > m ? c[j] : m;
-    return m;
+    Real m[8] = {};
+    const std::size_t padded = (n + 7) / 8 * 8;
+    for (std::size_t j = 0; j < padded; j += 8)
+        for (std::size_t l = 0; l < 8; ++l) m[l] = j + l < n && c[j + l] > m[l] ? c[j + l] : m[l];
+    return std::max(std::max(std::max(m[0], m[4]), std::max(m[2], m[6])), std::max(std::max(m[1], m[5]), std::max(m[3], m[7])));
 }
 
 /// The fields of a neighbour b that the force loop reads, as one record per particle: the rows that
@@ -124,9 +120,11 @@ ForceStats compute_forces(const Phys& phys, const Box<Dim, Real>& box, ParticleD
         half_L[k] = box.periodic[k] ? Real(0.5) * box.length(k) : std::numeric_limits<Real>::infinity();
     }
 
-    // scratch columns of the pair loop (see below)
-    constexpr std::size_t c_dv = 0, c_du = 3, c_switch = 4, c_vsig = 5, c_inside = 6, c_dB = 7, c_divB = 10, c_gp0 = 11,
-                          c_gB = 14, columns = 23;
+    // scratch columns of the pair loop (see below): those summed first, the magnetic ones only with B (and the
+    // cleaning gradient only with Dedner's), then v_sig's (a maximum)
+    constexpr std::size_t c_dv = 0, c_du = 3, c_switch = 4, c_inside = 5, c_dB = 6, c_divB = 9, c_gB = 10, c_gp0 = 19,
+                          c_vsig = 22, columns = 23;
+    constexpr std::size_t summed = !Phys::magnetic ? c_dB : Phys::divb_kind == divb::Kind::dedner ? c_vsig : c_gp0;
     // every particle's neighbour record, in the calling thread's step scratch
     using Rec = detail::NeighbourRecord<Phys>;
     const std::size_t record_end = static_cast<std::size_t>(n) * Rec::stride;
@@ -207,9 +205,11 @@ ForceStats compute_forces(const Phys& phys, const Box<Dim, Real>& box, ParticleD
         Real* f[Rec::fields];  // f[field][j]: field of neighbour nb[j]
         for (std::size_t c = 0; c < Rec::fields; ++c) f[c] = nb_fields.data() + c * stride;
         simd::gather_transpose(records, Rec::stride, nb, count, Rec::fields, f);
+        // The loop runs to the padded length (a multiple of 8, no scalar remainder): the lanes past count repeat the
+        // first neighbour's record (gather_transpose) and the column sums leave them out.
         SPMHD_IVDEP
-        for (std::size_t j = 0; j < count; ++j) {
-            const index_t b = nb[j];
+        for (std::size_t j = 0; j < stride; ++j) {
+            const index_t b = nb[j < count ? j : 0];
             // a's fields per lane, element by element (an aggregate copy of the Eigen members would block the
             // vectoriser's scalar replacement)
             Pair<Dim, VDim, Real> q;
@@ -305,7 +305,9 @@ ForceStats compute_forces(const Phys& phys, const Box<Dim, Real>& box, ParticleD
             if constexpr (Phys::magnetic)
                 for (int k = 0; k < VDim; ++k) col[c_dB + static_cast<std::size_t>(k)][j] = rj.dBevol[k];
         }
-        auto sum = [&](std::size_t c) { return detail::column_sum(col[c], count); };
+        Real total[summed];
+        simd::column_sums(col, summed, count, total);
+        auto sum = [&](std::size_t c) { return total[c]; };
         npairs += static_cast<std::size_t>(sum(c_inside));
         for (int k = 0; k < VDim; ++k) rates.dv[k] = sum(c_dv + static_cast<std::size_t>(k));
         rates.du = sum(c_du);

@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
 // Gather-transpose (core/transpose.hpp): columns[k][j] = records[index[j] * stride + k] for every count, field count
-// and record stride, compared with the plain definition; nothing written past the last group of 8 of each column
-// or past the requested fields.  Compiled with -march=native where the compiler accepts it (tests/CMakeLists.txt),
-// so on an AVX-512 machine it checks the in-register transpose.
+// and record stride, compared with the plain definition; the padding up to a whole group of 8 repeats the last
+// group's first record; nothing written past the last group of 8 of each column or past the requested fields.
+// Compiled with -march=native where the compiler accepts it (tests/CMakeLists.txt), so on an AVX-512 machine it
+// checks the in-register transpose.
 #include <catch2/catch.hpp>
 
 #include <spmhd/core/transpose.hpp>
@@ -30,6 +31,8 @@ TEST_CASE("gather_transpose writes each indexed record as a column entry", "[cor
                 simd::gather_transpose(records.data(), stride, index.data(), count, fields, columns.data());
                 for (std::size_t k = 0; k < fields; ++k) {
                     for (std::size_t j = 0; j < count; ++j) REQUIRE(store[k][j] == records[index[j] * stride + k]);
+                    for (std::size_t j = count; j < padded; ++j)  // the last group's first record, repeated
+                        REQUIRE(store[k][j] == records[index[count / 8 * 8] * stride + k]);
                     REQUIRE(store[k][sentinel] == -1.0);  // nothing past the last group of 8
                 }
                 for (double v : store[fields]) REQUIRE(v == -1.0);  // no column past the fields asked for

@@ -1,0 +1,76 @@
+// SPDX-License-Identifier: MIT
+// Column sums: the totals of several columns of numbers at once, as the force loop takes its per-particle sums over
+// the pair columns.  Each column is summed in 8 lane-wise partial sums, added in a fixed tree order, so a total
+// depends only on the column's values and length (deterministic for any thread count); with AVX-512 the 8 columns'
+// partial-sum vectors are reduced together (14 shuffles and 7 additions for 8 totals instead of a horizontal
+// reduction each), in the same order as the scalar definition, so both give the same bits.
+#pragma once
+
+#include <algorithm>
+#include <cstddef>
+#include <type_traits>
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#define SPMHD_COLUMN_SUMS_AVX512 1
+#endif
+
+namespace spmhd::simd {
+
+namespace detail {
+/// The scalar definition: lane l of column k sums columns[k][8 i + l] over whole groups, then the last group's lanes
+/// below n; the total is ((s0 + s1) + (s2 + s3)) + ((s4 + s5) + (s6 + s7)).
+template <class Real>
+void column_sums_scalar(const Real* const* columns, std::size_t ncols, std::size_t n, Real* out) noexcept {
+    const std::size_t full = n / 8 * 8;
+    for (std::size_t k = 0; k < ncols; ++k) {
+        Real s[8] = {};
+        const Real* c = columns[k];
+        for (std::size_t j = 0; j < full; j += 8)
+            for (std::size_t l = 0; l < 8; ++l) s[l] += c[j + l];
+        if (full < n)  // (+0 in the lanes past n, as the vector path's zero-masked load adds)
+            for (std::size_t l = 0; l < 8; ++l) s[l] += full + l < n ? c[full + l] : Real(0);
+        out[k] = ((s[0] + s[1]) + (s[2] + s[3])) + ((s[4] + s[5]) + (s[6] + s[7]));
+    }
+}
+}  // namespace detail
+
+/// out[k] = sum_{j < n} columns[k][j] for k < ncols.  A column is read in whole groups of 8, up to index
+/// roundup8(n) - 1; the entries past n are not added (they may hold anything).
+template <class Real>
+void column_sums(const Real* const* columns, std::size_t ncols, std::size_t n, Real* out) noexcept {
+#if defined(SPMHD_COLUMN_SUMS_AVX512)
+    if constexpr (std::is_same_v<Real, double>) {
+        const std::size_t full = n / 8 * 8;
+        const __mmask8 tail = static_cast<__mmask8>((1u << (n - full)) - 1u);
+        const __m512i pair_lo = _mm512_set_epi64(13, 12, 5, 4, 9, 8, 1, 0), pair_hi = _mm512_set_epi64(15, 14, 7, 6, 11, 10, 3, 2);
+        const __m512i half_lo = _mm512_set_epi64(11, 10, 9, 8, 3, 2, 1, 0), half_hi = _mm512_set_epi64(15, 14, 13, 12, 7, 6, 5, 4);
+        for (std::size_t k0 = 0; k0 < ncols; k0 += 8) {
+            const std::size_t m = std::min<std::size_t>(8, ncols - k0);
+            __m512d s[8];
+            for (std::size_t c = 0; c < 8; ++c) s[c] = _mm512_setzero_pd();
+            for (std::size_t c = 0; c < m; ++c) {
+                const double* col = columns[k0 + c];
+                for (std::size_t j = 0; j < full; j += 8) s[c] = _mm512_add_pd(s[c], _mm512_loadu_pd(col + j));
+                if (tail) s[c] = _mm512_add_pd(s[c], _mm512_maskz_loadu_pd(tail, col + full));
+            }
+            // column c's lanes l = 0..7: (l0 + l1), then + (l2 + l3), ... as in the scalar definition
+            __m512d t[4];
+            const __mmask8 all = 0xFF;  // (zero-masking forms: GCC 12 warns about the undefined source of the plain ones)
+            for (int i = 0; i < 4; ++i)  // [a01 b01 a23 b23 a45 b45 a67 b67] for columns a = 2i, b = 2i + 1
+                t[i] = _mm512_add_pd(_mm512_maskz_unpacklo_pd(all, s[2 * i], s[2 * i + 1]),
+                                     _mm512_maskz_unpackhi_pd(all, s[2 * i], s[2 * i + 1]));
+            __m512d u[2];
+            for (int i = 0; i < 2; ++i)  // [a0123 b c d a4567 b c d] for columns a .. d = 4i .. 4i + 3
+                u[i] = _mm512_add_pd(_mm512_permutex2var_pd(t[2 * i], pair_lo, t[2 * i + 1]),
+                                     _mm512_permutex2var_pd(t[2 * i], pair_hi, t[2 * i + 1]));
+            const __m512d total = _mm512_add_pd(_mm512_permutex2var_pd(u[0], half_lo, u[1]),
+                                                _mm512_permutex2var_pd(u[0], half_hi, u[1]));
+            _mm512_mask_storeu_pd(out + k0, static_cast<__mmask8>((1u << m) - 1u), total);
+        }
+        return;
+    }
+#endif
+    detail::column_sums_scalar(columns, ncols, n, out);
+}
+
+}  // namespace spmhd::simd

@@ -1,0 +1,40 @@
+// SPDX-License-Identifier: MIT
+// Column sums (core/column_sums.hpp): every total equals the scalar definition bit for bit and the exact sum to
+// round-off, for any column count and length; the entries past n (here NaN) are never added; nothing is written past
+// out[ncols - 1].  Compiled with -march=native where the compiler accepts it (tests/CMakeLists.txt), so on an AVX-512
+// machine it checks the vector path against the scalar one.
+#include <catch2/catch.hpp>
+
+#include <spmhd/core/column_sums.hpp>
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+TEST_CASE("column_sums adds each column's first n entries in the scalar definition's order", "[core][column_sums]") {
+    namespace simd = spmhd::simd;
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> value(-1.0, 1.0);
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    for (std::size_t ncols : {1u, 3u, 7u, 8u, 9u, 19u, 22u})
+        for (std::size_t n : {0u, 1u, 5u, 8u, 13u, 16u, 61u, 200u}) {
+            const std::size_t padded = (n + 7) / 8 * 8;
+            std::vector<std::vector<double>> store(ncols, std::vector<double>(padded));
+            std::vector<const double*> columns(ncols);
+            for (std::size_t k = 0; k < ncols; ++k) {
+                for (std::size_t j = 0; j < padded; ++j) store[k][j] = j < n ? value(rng) * double(1 + j % 5) : nan;
+                columns[k] = store[k].data();
+            }
+            std::vector<double> out(ncols + 1, -7.0), reference(ncols);
+            simd::column_sums(columns.data(), ncols, n, out.data());
+            simd::detail::column_sums_scalar(columns.data(), ncols, n, reference.data());
+            for (std::size_t k = 0; k < ncols; ++k) {
+                long double exact = 0;
+                for (std::size_t j = 0; j < n; ++j) exact += store[k][j];
+                REQUIRE(out[k] == reference[k]);  // the same bits as the scalar definition
+                REQUIRE(std::abs(out[k] - double(exact)) <= 1e-14 * (1.0 + double(n)));
+            }
+            REQUIRE(out[ncols] == -7.0);
+        }
+}
