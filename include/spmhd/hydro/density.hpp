@@ -305,15 +305,19 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
             b.radius = std::min(Real(1.1) * R * hmax, half_box);
             return b;
         };
+        // The most candidates per member that a shared query (a cluster's or a group's) may hold: 10-40 in a
+        // uniform region; beyond it, beside a much denser region, the smaller queries find far fewer.
+        constexpr std::size_t most_candidates_per_member = 128;
         auto process_group = [&](index_t g, bool share) {
             const std::size_t first = grid.group_begin(g), last = grid.group_end(g);
             if (first == last) return;
             const Bounds b = bounds(first, last);
             // Beside a much denser region the group's box, widened by 1.1 R h_max, takes in a large part of that
-            // region (tens of thousands of candidates at 1000:1): where its leaves hold more than 128 candidates per
-            // member, each member collects its own (ensure below, within 1.25 R h_a), which find far fewer.
+            // region (tens of thousands of candidates at 1000:1): where its leaves hold more than
+            // most_candidates_per_member, each member collects its own (ensure below, within 1.25 R h_a).
             if (share) detail::filter_candidates(shared, box, b.lo, b.hi, b.radius, group);
-            else if (!detail::collect_candidates(grid, box, slots, b.lo, b.hi, b.radius, group, 128 * (last - first)))
+            else if (!detail::collect_candidates(grid, box, slots, b.lo, b.hi, b.radius, group,
+                                                   most_candidates_per_member * (last - first)))
                 group.radius = Real(-1), ++split;  // covers no member
 
             for (std::size_t slot = first; slot < last; ++slot) {
@@ -513,10 +517,9 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
                 const std::size_t first = grid.group_begin(g_first), last = grid.group_end(g_last - 1);
                 const Bounds b = bounds(first, last);
                 // a margin of round-off, so that each group's filter sees every particle its own query would find.
-                // Not shared where the cluster's leaves hold more than 128 candidates per member (10-40 in a uniform
-                // region): beside a much denser region, where the groups' own queries find far fewer.
+                // Not shared where the cluster's leaves hold more than most_candidates_per_member.
                 share = detail::collect_candidates(grid, box, slots, b.lo, b.hi, b.radius * (Real(1) + Real(1e-10)),
-                                                   shared, 128 * (last - first));
+                                                   shared, most_candidates_per_member * (last - first));
             }
             for (index_t g = g_first; g < g_last; ++g) process_group(g, share);
         }

@@ -132,10 +132,10 @@ TEMPLATE_TEST_CASE_SIG("the Morton tree's leaves and lists equal brute force", "
     SECTION("clustered 1000:1, periodic") { check<Dim>(true, true); }
 }
 
-TEST_CASE("Tree: nearly sorted input (insertion sort) gives the slot order of the radix sort", "[neighbours][tree]") {
+TEST_CASE("Tree: nearly sorted input (the sort from the last order) gives the slot order of the radix sort", "[neighbours][tree]") {
     const auto box = spmhd::Box<3>::fully_periodic(spmhd::Vec<3>::Zero(), spmhd::Vec<3>::Ones());
     auto ps = make_cloud<3>(3000, true, 17);
-    spmhd::neighbours::Tree<3> radix;  // random order: far too many moves for the insertion sort, so radix passes
+    spmhd::neighbours::Tree<3> radix;  // random order: far too many moves for the local sort, so radix passes
     radix.build(box, ps.x);
     spmhd::ParticleData<3, 3> sorted = ps;
     sorted.permute(radix.order());
