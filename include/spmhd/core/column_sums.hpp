@@ -42,20 +42,23 @@ void column_sums(const Real* const* columns, std::size_t ncols, std::size_t n, R
     if constexpr (std::is_same_v<Real, double>) {
         const std::size_t full = n / 8 * 8;
         const __mmask8 tail = static_cast<__mmask8>((1u << (n - full)) - 1u);
-        const __m512i pair_lo = _mm512_set_epi64(13, 12, 5, 4, 9, 8, 1, 0), pair_hi = _mm512_set_epi64(15, 14, 7, 6, 11, 10, 3, 2);
-        const __m512i half_lo = _mm512_set_epi64(11, 10, 9, 8, 3, 2, 1, 0), half_hi = _mm512_set_epi64(15, 14, 13, 12, 7, 6, 5, 4);
+        const __m512i pair_lo = _mm512_set_epi64(13, 12, 5, 4, 9, 8, 1, 0);
+        const __m512i pair_hi = _mm512_set_epi64(15, 14, 7, 6, 11, 10, 3, 2);
+        const __m512i half_lo = _mm512_set_epi64(11, 10, 9, 8, 3, 2, 1, 0);
+        const __m512i half_hi = _mm512_set_epi64(15, 14, 13, 12, 7, 6, 5, 4);
         for (std::size_t k0 = 0; k0 < ncols; k0 += 8) {
             const std::size_t m = std::min<std::size_t>(8, ncols - k0);
             __m512d s[8];
             for (std::size_t c = 0; c < 8; ++c) s[c] = _mm512_setzero_pd();
             for (std::size_t c = 0; c < m; ++c) {
                 const double* col = columns[k0 + c];
-                for (std::size_t j = 0; j < full; j += 8) s[c] = _mm512_add_pd(s[c], _mm512_loadu_pd(col + j));
+                for (std::size_t j = 0; j < full; j += 8)
+                    s[c] = _mm512_add_pd(s[c], _mm512_loadu_pd(col + j));
                 if (tail) s[c] = _mm512_add_pd(s[c], _mm512_maskz_loadu_pd(tail, col + full));
             }
             // column c's lanes l = 0..7: (l0 + l1), then + (l2 + l3), ... as in the scalar definition
             __m512d t[4];
-            const __mmask8 all = 0xFF;  // (zero-masking forms: GCC 12 warns about the undefined source of the plain ones)
+            const __mmask8 all = 0xFF;  // (zero-masking forms: GCC 12 warns of the plain ones' undefined source)
             for (int i = 0; i < 4; ++i)  // [a01 b01 a23 b23 a45 b45 a67 b67] for columns a = 2i, b = 2i + 1
                 t[i] = _mm512_add_pd(_mm512_maskz_unpacklo_pd(all, s[2 * i], s[2 * i + 1]),
                                      _mm512_maskz_unpackhi_pd(all, s[2 * i], s[2 * i + 1]));

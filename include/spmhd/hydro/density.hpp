@@ -63,10 +63,10 @@ struct Candidates {
     line_aligned_vector<index_t> index;
     std::array<line_aligned_vector<Real>, Dim> x, v;
     line_aligned_vector<Real> m;
-    line_aligned_vector<Real> r2;                 ///< scratch: |r_ab|^2 for the current member a
+    line_aligned_vector<Real> r2;                  ///< scratch: |r_ab|^2 for the current member a
     std::array<line_aligned_vector<Real>, Dim> d;  ///< scratch: r_ab for the current member a
-    line_aligned_vector<std::uint8_t> mask;       ///< scratch: one bit per candidate (simd::compress)
-    line_aligned_vector<Real> gap2;               ///< scratch of collect_candidates: squared distance to the group's box
+    line_aligned_vector<std::uint8_t> mask;        ///< scratch: one bit per candidate (simd::compress)
+    line_aligned_vector<Real> gap2;  ///< scratch of collect_candidates: squared distance to the group's box
     std::vector<std::pair<std::size_t, std::size_t>> runs;  ///< scratch of collect_candidates: slot ranges
     std::array<bool, Dim> image{};
     Real radius = 0;

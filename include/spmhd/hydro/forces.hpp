@@ -54,7 +54,9 @@ Real column_max(const Real* c, std::size_t n) noexcept {
     const std::size_t padded = (n + 7) / 8 * 8;
     for (std::size_t j = 0; j < padded; j += 8)
         for (std::size_t l = 0; l < 8; ++l) m[l] = j + l < n && c[j + l] > m[l] ? c[j + l] : m[l];
-    return std::max(std::max(std::max(m[0], m[4]), std::max(m[2], m[6])), std::max(std::max(m[1], m[5]), std::max(m[3], m[7])));
+    const Real even = std::max(std::max(m[0], m[4]), std::max(m[2], m[6]));
+    const Real odd = std::max(std::max(m[1], m[5]), std::max(m[3], m[7]));
+    return std::max(even, odd);
 }
 
 /// The fields of a neighbour b that the force loop reads, as one record per particle: the rows that
@@ -206,10 +208,11 @@ ForceStats compute_forces(const Phys& phys, const Box<Dim, Real>& box, ParticleD
         for (std::size_t c = 0; c < Rec::fields; ++c) f[c] = nb_fields.data() + c * stride;
         simd::gather_transpose(records, Rec::stride, nb, count, Rec::fields, f);
         // The loop runs to the padded length (a multiple of 8, no scalar remainder): the lanes past count repeat the
-        // first neighbour's record (gather_transpose) and the column sums leave them out.
+        // last group's first neighbour (its record, from gather_transpose, and its index) and the sums leave them out.
+        const std::size_t last_group = count / 8 * 8;
         SPMHD_IVDEP
         for (std::size_t j = 0; j < stride; ++j) {
-            const index_t b = nb[j < count ? j : 0];
+            const index_t b = nb[j < count ? j : last_group];
             // a's fields per lane, element by element (an aggregate copy of the Eigen members would block the
             // vectoriser's scalar replacement)
             Pair<Dim, VDim, Real> q;
