@@ -60,7 +60,7 @@ struct ParticleData {
     Scalars du;         ///< du/dt
     Scalars vsig;       ///< largest signal speed over the neighbours (Courant condition)
     Scalars switch_sum; ///< pair-accumulated quantity a switch may need (e.g. Cullen & Dehnen's R_a)
-    Scalars divv_prev;  ///< div v at the previous step (time derivative in the Cullen & Dehnen switch)
+    Scalars ddivv_dt;   ///< d(div v)/dt between the last two density passes (System: h predictor, Cullen & Dehnen)
     Scalars w_self;     ///< self-contribution m_a W(0, h_a) to the density sum
     Vectors<VDim> B;    ///< magnetic field B = rho (B/rho), units with magnetic pressure B^2/2 (mu_0 = 1)
     Vectors<VDim> dBevol;  ///< d(B/rho)/dt
@@ -85,7 +85,7 @@ struct ParticleData {
         };
         grow(x); grow(v); grow(m); grow(h); grow(u); grow(alpha);
         grow(rho); grow(omega); grow(P); grow(cs); grow(divv); grow(shear2); grow(a); grow(du); grow(vsig);
-        grow(switch_sum); grow(divv_prev); grow(w_self);
+        grow(switch_sum); grow(ddivv_dt); grow(w_self);
         grow(Bevol); grow(alphaB); grow(B); grow(dBevol); grow(divB); grow(gradB);
         grow(psi); grow(euler_alpha); grow(euler_beta); grow(dpsi); grow(ch); grow(J); grow(D); grow(eta);
         if (n > old) {
@@ -94,7 +94,7 @@ struct ParticleData {
             u.tail(k).setZero(); alpha.tail(k).setZero(); rho.tail(k).setZero(); omega.tail(k).setOnes();
             P.tail(k).setZero(); cs.tail(k).setZero(); divv.tail(k).setZero(); shear2.tail(k).setZero();
             a.bottomRows(k).setZero(); du.tail(k).setZero(); vsig.tail(k).setZero();
-            switch_sum.tail(k).setZero(); divv_prev.tail(k).setZero(); w_self.tail(k).setZero();
+            switch_sum.tail(k).setZero(); ddivv_dt.tail(k).setZero(); w_self.tail(k).setZero();
             Bevol.bottomRows(k).setZero(); alphaB.tail(k).setZero(); B.bottomRows(k).setZero();
             dBevol.bottomRows(k).setZero(); divB.tail(k).setZero(); gradB.tail(k).setZero();
             psi.tail(k).setZero(); euler_alpha.tail(k).setZero(); euler_beta.tail(k).setZero(); dpsi.tail(k).setZero();
@@ -129,7 +129,7 @@ struct ParticleData {
         };
         move_rows(x); move_rows(v); move_rows(m); move_rows(h); move_rows(u); move_rows(alpha);
         move_rows(rho); move_rows(omega); move_rows(P); move_rows(cs); move_rows(divv); move_rows(shear2);
-        move_rows(a); move_rows(du); move_rows(vsig); move_rows(switch_sum); move_rows(divv_prev); move_rows(w_self);
+        move_rows(a); move_rows(du); move_rows(vsig); move_rows(switch_sum); move_rows(ddivv_dt); move_rows(w_self);
         move_rows(Bevol); move_rows(alphaB); move_rows(B); move_rows(dBevol); move_rows(divB); move_rows(gradB);
         move_rows(psi); move_rows(euler_alpha); move_rows(euler_beta); move_rows(dpsi); move_rows(ch); move_rows(J);
         move_rows(D); move_rows(eta);

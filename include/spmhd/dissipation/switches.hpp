@@ -63,7 +63,8 @@ struct MorrisMonaghan {
 ///   alpha_loc = alpha_max h^2 A / (c_s^2 + h^2 A),  A = xi max(-d(div v)/dt, 0),
 ///   xi = |2(1-R)^4 div v|^2 / (|2(1-R)^4 div v|^2 + tr(S S^T)),  R_a = (1/rho_a) sum_b sign(div v_b) m_b W_ab(h_a);
 ///   alpha = alpha_loc if alpha < alpha_loc, else it decays to alpha_loc on tau = h / (sigma c_s).
-/// d(div v)/dt is the difference of div v between steps (Cullen & Dehnen 2010, section 3).
+/// d(div v)/dt is the difference of div v between the last two density passes over the time drifted between them
+/// (Cullen & Dehnen 2010, section 3), ParticleData::ddivv_dt, kept by the System.
 struct CullenDehnen {
     double alpha_min = 0.0;
     double alpha_max = 1.0;
@@ -74,10 +75,7 @@ struct CullenDehnen {
         detail::require_range("switches::CullenDehnen", "alpha_max", alpha_max, alpha_min, 10.0);
         detail::require_range("switches::CullenDehnen", "sigma", sigma, 1e-6, 10.0);
     }
-    template <class PS> void initialise(PS& ps) const {
-        ps.alpha.setConstant(alpha_max);
-        ps.divv_prev = ps.divv;
-    }
+    template <class PS> void initialise(PS& ps) const { ps.alpha.setConstant(alpha_max); }
     /// Pair sum for R_a (without the 1/rho_a).
     template <int Dim, int VDim, class Real>
     void pair(const Pair<Dim, VDim, Real>& p, Rates<VDim, Real>& r) const noexcept {
@@ -88,8 +86,8 @@ struct CullenDehnen {
         const index_t n = ps.size();
 #pragma omp parallel for schedule(static)
         for (index_t a = 0; a < n; ++a) {
-            if (ps.is_fixed(a)) { ps.divv_prev[a] = ps.divv[a]; continue; }
-            const Real ddivv_dt = dt > 0 ? (ps.divv[a] - ps.divv_prev[a]) / dt : Real(0);
+            if (ps.is_fixed(a)) continue;
+            const Real ddivv_dt = ps.ddivv_dt[a];
             const Real self = ps.divv[a] < 0 ? -ps.w_self[a] : ps.w_self[a];
             const Real R = (ps.switch_sum[a] + self) / ps.rho[a];
             const Real lim = Real(2) * std::pow(std::max(Real(1) - R, Real(0)), 4) * ps.divv[a];
@@ -104,7 +102,6 @@ struct CullenDehnen {
                 const Real inv_tau = Real(sigma) * ps.cs[a] / ps.h[a];
                 ps.alpha[a] = alpha_loc + (ps.alpha[a] - alpha_loc) * std::exp(-dt * inv_tau);
             }
-            ps.divv_prev[a] = ps.divv[a];
         }
     }
 };

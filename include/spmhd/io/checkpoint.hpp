@@ -24,7 +24,7 @@ void for_each_particle_array(PS& ps, F&& f) {
     f("Bevol", ps.Bevol); f("alphaB", ps.alphaB); f("psi", ps.psi); f("euler_alpha", ps.euler_alpha);
     f("euler_beta", ps.euler_beta); f("rho", ps.rho); f("omega", ps.omega); f("P", ps.P); f("cs", ps.cs);
     f("divv", ps.divv); f("shear2", ps.shear2); f("a", ps.a); f("du", ps.du); f("vsig", ps.vsig);
-    f("switch_sum", ps.switch_sum); f("divv_prev", ps.divv_prev); f("w_self", ps.w_self); f("B", ps.B);
+    f("switch_sum", ps.switch_sum); f("ddivv_dt", ps.ddivv_dt); f("w_self", ps.w_self); f("B", ps.B);
     f("dBevol", ps.dBevol); f("divB", ps.divB); f("gradB", ps.gradB); f("dpsi", ps.dpsi); f("ch", ps.ch);
     f("J", ps.J); f("D", ps.D); f("eta", ps.eta);
 }

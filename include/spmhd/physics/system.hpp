@@ -101,8 +101,10 @@ public:
             detail::PhaseTimer timer(times_.neighbours);
             tree_.build(box_, ps_.x);
         }
+        const bool moved = drifted_ > 0;  // since the last pass: then d(div v)/dt is the difference over drifted_
         {
             detail::PhaseTimer timer(times_.density);
+            if (moved) ps_.ddivv_dt = ps_.divv;  // the last pass's div v, for the difference below
             dstats_ = hydro::compute_density<K>(box_, ps_, tree_, real_type(phys_.hfact), real_type(phys_.h_tolerance),
                                                 phys_.max_h_iterations, solve_fixed, nullptr, &assembler_);
         }
@@ -110,6 +112,10 @@ public:
         if (solve_fixed)
             for (index_t a = 0; a < n; ++a)
                 if (ps_.is_fixed(a)) ps_.divv[a] = 0, ps_.shear2[a] = 0;
+        if (moved) {
+            ps_.ddivv_dt = (ps_.divv - ps_.ddivv_dt) / drifted_;
+            drifted_ = 0;
+        }
         index_t bad = n;  // the first particle with a negative or NaN u (min over threads: the same for any count)
 #pragma omp parallel for schedule(static) reduction(min : bad)
         for (index_t a = 0; a < n; ++a) {
@@ -290,11 +296,16 @@ public:
 #pragma omp parallel for schedule(static)
         for (index_t a = 0; a < n; ++a) {  // boundary particles too: they move rigidly with their fixed velocity
             for (int k = 0; k < dim; ++k) ps_.x(a, k) = box_.wrap(k, ps_.x(a, k) + dt * ps_.v(a, k));
-            // predict h for the next density pass from d ln h/dt = div v / d (continuity equation), so that the
-            // h-rho iteration usually converges in one Newton step; the factor is bounded, the pass finds the root
-            if (!ps_.is_fixed(a))
-                ps_.h[a] *= std::clamp(std::exp(dt * ps_.divv[a] / real_type(dim)), real_type(0.8), real_type(1.25));
+            // predict h for the next density pass from d ln h/dt = div v / d (continuity equation), integrated over
+            // the drift to second order with div v at the drift's midpoint, drifted_ + dt/2 after the last pass,
+            // from its rate between the last two passes; so that the h-rho iteration usually converges in one
+            // Newton step.  The factor is bounded; the pass finds the root whatever the guess.
+            if (!ps_.is_fixed(a)) {
+                const real_type divv_mid = ps_.divv[a] + (drifted_ + dt / 2) * ps_.ddivv_dt[a];
+                ps_.h[a] *= std::clamp(std::exp(dt * divv_mid / real_type(dim)), real_type(0.8), real_type(1.25));
+            }
         }
+        drifted_ += dt;
     }
 
     /// After a step: switch updates, a check of the evolved state, t += dt.
@@ -467,6 +478,7 @@ public:
         dt_ = s.timestep;
         dt_parabolic_ = s.parabolic_timestep;
         steps_ = s.steps;
+        drifted_ = 0;
     }
 
 private:
@@ -485,6 +497,7 @@ private:
     real_type t_ = 0;
     real_type dt_ = 0;
     real_type dt_parabolic_ = std::numeric_limits<real_type>::infinity();
+    real_type drifted_ = 0;  ///< drift time since the last density pass (zero between steps, so not checkpointed)
     long steps_ = 0;
     index_t wrapped_ = 0;
 };
