@@ -65,6 +65,7 @@ struct Candidates {
     line_aligned_vector<Real> m;
     line_aligned_vector<Real> r2;                  ///< scratch: |r_ab|^2 for the current member a
     std::array<line_aligned_vector<Real>, Dim> d;  ///< scratch: r_ab for the current member a
+    line_aligned_vector<Real> w;                   ///< scratch: m_b F_ab / r (kernel sums) for the current member
     line_aligned_vector<std::uint8_t> mask;        ///< scratch: one bit per candidate (simd::compress)
     line_aligned_vector<Real> gap2;  ///< scratch of collect_candidates: squared distance to the group's box
     std::vector<std::pair<std::size_t, std::size_t>> runs;  ///< scratch of collect_candidates: slot ranges
@@ -93,7 +94,7 @@ struct Candidates {
         if (index.size() > 2 * keep) {
             resize_columns(keep);
             auto shrink = [](auto& col) { col.shrink_to_fit(); };
-            shrink(index); shrink(m); shrink(r2); shrink(gap2); shrink(mask);
+            shrink(index); shrink(m); shrink(r2); shrink(w); shrink(gap2); shrink(mask);
             for (std::size_t k = 0; k < static_cast<std::size_t>(Dim); ++k) { shrink(x[k]); shrink(v[k]); shrink(d[k]); }
         }
         most = 0;
@@ -108,6 +109,7 @@ private:
         index.resize(n);
         m.resize(n);
         r2.resize(n);
+        w.resize(n);
         gap2.resize(n);
         mask.resize(simd::mask_bytes(n));
         for (std::size_t k = 0; k < static_cast<std::size_t>(Dim); ++k) {
@@ -387,21 +389,39 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
                     continue;
                 }
 
-                // One pass over the candidates at h: the density sum, its h-derivative (grad-h term), the neighbour
-                // count and the velocity-gradient sums, so that the pass at which h converges also gives Omega and
-                // grad v (no extra pass).  Self included as the candidate at r = 0.
+                // One pass over the candidates at h: the density sum, its h-derivative (grad-h term) and the
+                // neighbour count, and each candidate's m_b F_ab / r (without sigma/h^(d+1)) kept in c->w, so that
+                // the velocity-gradient sums are taken once, from the pass at which h converges (that pass also
+                // gives Omega).  Two loops, not one: the twelve sums of one loop do not fit the vector registers.
+                // Self included as the candidate at r = 0.
                 struct Sums {
                     Real fsum = 0, gsum = 0, count = 0;  // sum m_b f(q), sum m_b (d f + q f'), neighbours
-                    Real g[3][3] = {};                   // sum m_b f'(q)/r (v_a - v_b)^i r_ab^k
                 };
-                const Vec<VDim, Real> va = ps.vel(a);
                 auto evaluate = [&](Real h_eval) {
-                    Sums out_sums;
                     const std::size_t nc = c->size();
                     const Real hinv = Real(1) / h_eval;
-                    const std::size_t nd = static_cast<std::size_t>(Dim);
                     const Real* r2 = c->r2.data();
                     const Real* mb = c->m.data();
+                    Real* wb = c->w.data();
+                    Real fsum = 0, gsum = 0, count = 0;
+                    SPMHD_SIMD(reduction(+ : fsum, gsum, count))
+                    for (std::size_t j = 0; j < nc; ++j) {
+                        const Real r = std::sqrt(r2[j]);
+                        const Real q = r * hinv;
+                        const Real f = K::template f<Dim>(q), df = K::template df<Dim>(q);
+                        fsum += mb[j] * f;
+                        gsum += mb[j] * (Real(Dim) * f + q * df);
+                        count += (q < R && r > 0) ? Real(1) : Real(0);
+                        wb[j] = r > 0 ? mb[j] * df / r : Real(0);
+                    }
+                    return Sums{fsum, gsum, count};
+                };
+                // sum_b m_b F_ab/r (v_a - v_b)^i r_ab^k over the candidates, from c->w of the last evaluate()
+                const Vec<VDim, Real> va = ps.vel(a);
+                auto velocity_gradient_sums = [&](Real (&g)[3][3]) {
+                    const std::size_t nc = c->size();
+                    const std::size_t nd = static_cast<std::size_t>(Dim);
+                    const Real* wb = c->w.data();
                     // unused directions read direction 0 with a zero weight (no branch in the loop)
                     const Real* d0 = c->d[0].data();
                     const Real* d1 = c->d[std::min<std::size_t>(1, nd - 1)].data();
@@ -411,30 +431,19 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
                     const Real* v2 = c->v[std::min<std::size_t>(2, nd - 1)].data();
                     const Real on1 = Dim > 1 ? Real(1) : Real(0), on2 = Dim > 2 ? Real(1) : Real(0);
                     const Real va0 = va[0], va1 = va[std::min(1, Dim - 1)], va2 = va[std::min(2, Dim - 1)];
-                    Real fsum = 0, gsum = 0, count = 0;
                     Real g00 = 0, g01 = 0, g02 = 0, g10 = 0, g11 = 0, g12 = 0, g20 = 0, g21 = 0, g22 = 0;
-                    SPMHD_SIMD(reduction(+ : fsum, gsum, count, g00, g01, g02, g10, g11, g12, g20, g21, g22))
+                    SPMHD_SIMD(reduction(+ : g00, g01, g02, g10, g11, g12, g20, g21, g22))
                     for (std::size_t j = 0; j < nc; ++j) {
-                        const Real r = std::sqrt(r2[j]);
-                        const Real q = r * hinv;
-                        const Real f = K::template f<Dim>(q), df = K::template df<Dim>(q);
-                        fsum += mb[j] * f;
-                        gsum += mb[j] * (Real(Dim) * f + q * df);
-                        count += (q < R && r > 0) ? Real(1) : Real(0);
-                        const Real w = r > 0 ? mb[j] * df / r : Real(0);  // m_b F_ab / r without sigma/h^(d+1)
+                        const Real w = wb[j];
                         const Real x0 = d0[j], x1 = on1 * d1[j], x2 = on2 * d2[j];
                         const Real u0 = w * (va0 - v0[j]), u1 = on1 * w * (va1 - v1[j]), u2 = on2 * w * (va2 - v2[j]);
                         g00 += u0 * x0; g01 += u0 * x1; g02 += u0 * x2;
                         g10 += u1 * x0; g11 += u1 * x1; g12 += u1 * x2;
                         g20 += u2 * x0; g21 += u2 * x1; g22 += u2 * x2;
                     }
-                    out_sums.fsum = fsum;
-                    out_sums.gsum = gsum;
-                    out_sums.count = count;
                     const Real gv[3][3] = {{g00, g01, g02}, {g10, g11, g12}, {g20, g21, g22}};
                     for (int i = 0; i < 3; ++i)
-                        for (int k = 0; k < 3; ++k) out_sums.g[i][k] = gv[i][k];
-                    return out_sums;
+                        for (int k = 0; k < 3; ++k) g[i][k] = gv[i][k];
                 };
 
                 Real h = ps.h[a];
@@ -485,6 +494,8 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
                 }
                 // h = the converged root (h-rho consistent: rho = rho_h(h)); Omega and grad v from the last pass, at
                 // h_eval, within the tolerance of h (Price 2012, eqs. 29 and 41)
+                Real g[3][3];
+                velocity_gradient_sums(g);  // (before ensure below may change the candidates)
                 if (!c->covers(xa, R * h)) { ensure(R * h); squared_distances(); }  // for the gather list at h
                 const Real rho = m_a * kernel::detail::ipow<Dim>(Real(hfact) / h);
                 const Real hinv_e = Real(1) / h_eval;
@@ -496,7 +507,7 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
                 Mat<Dim, Dim, Real> gradv;  // -1/(Omega rho) sum_b m_b v_ab (x) grad W
                 const Real scale = -norm * hinv_e / (omega * rho_e);
                 for (int i = 0; i < Dim; ++i)
-                    for (int k = 0; k < Dim; ++k) gradv(i, k) = scale * last.g[i][k];
+                    for (int k = 0; k < Dim; ++k) gradv(i, k) = scale * g[i][k];
                 ps.h[a] = h;
                 ps.rho[a] = rho;
                 ps.omega[a] = omega;
