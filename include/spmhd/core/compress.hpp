@@ -2,9 +2,11 @@
 // Stream compaction ("left-packing"): the elements of a column whose mask bit is set, written contiguously in order.
 #pragma once
 
+#include <array>
 #include <bit>
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 #if defined(__AVX512F__) && defined(__AVX512VL__)
 #include <immintrin.h>
 #define SPMHD_COMPRESS_AVX512 1
@@ -120,6 +122,51 @@ inline std::size_t compress(const std::int64_t* in, std::size_t n, const std::ui
 #else
     return detail::compress_scalar(in, n, mask, out);
 #endif
+}
+
+/// As compress for an index column and `Columns` columns of doubles at once, by the same mask: index_out[0 .. k)
+/// and out[c][0 .. k) hold the kept elements of index and in[c]; returns k.  The indices are kept as 64-bit or
+/// narrowed to 32-bit (IndexOut std::uint32_t: the caller has checked that they fit).  One pass: each group of 8
+/// elements finds its kept count once, and the columns' compactions, independent of each other, overlap (compress
+/// per column waits, group after group, on its own running count).  Writes up to compress_slack elements past k.
+template <std::size_t Columns, class IndexOut>
+std::size_t compress_columns(const std::int64_t* index, const std::array<const double*, Columns>& in, std::size_t n,
+                             const std::uint8_t* mask, IndexOut* index_out,
+                             const std::array<double*, Columns>& out) noexcept {
+    static_assert(std::is_same_v<IndexOut, std::int64_t> || std::is_same_v<IndexOut, std::uint32_t>,
+                  "spmhd::simd::compress_columns: indices are kept as std::int64_t or std::uint32_t");
+    std::size_t kept = 0;
+#if defined(SPMHD_COMPRESS_AVX512)
+    auto store_index = [&](__mmask8 k, __m512i v) {
+        const __m512i packed = _mm512_maskz_compress_epi64(k, v);
+        if constexpr (std::is_same_v<IndexOut, std::int64_t>) _mm512_storeu_si512(index_out + kept, packed);
+        else  // (the zero-masking form: GCC 12 warns about the undefined source of the plain one)
+            _mm256_storeu_si256(reinterpret_cast<__m256i*>(index_out + kept), _mm512_maskz_cvtepi64_epi32(0xFF, packed));
+    };
+    std::size_t g = 0;
+    for (; 8 * g + 8 <= n; ++g) {
+        const __mmask8 k = mask[g];
+        if (k == 0) continue;  // runs of rejected elements (the candidates come in spatial order): no stores
+        store_index(k, _mm512_loadu_si512(index + 8 * g));
+        for (std::size_t c = 0; c < Columns; ++c)
+            _mm512_storeu_pd(out[c] + kept, _mm512_maskz_compress_pd(k, _mm512_loadu_pd(in[c] + 8 * g)));
+        kept += static_cast<std::size_t>(std::popcount(unsigned(k)));
+    }
+    if (8 * g < n) {
+        const __mmask8 tail = static_cast<__mmask8>((1u << (n - 8 * g)) - 1u), k = mask[g] & tail;
+        store_index(k, _mm512_maskz_loadu_epi64(tail, index + 8 * g));
+        for (std::size_t c = 0; c < Columns; ++c)
+            _mm512_storeu_pd(out[c] + kept, _mm512_maskz_compress_pd(k, _mm512_maskz_loadu_pd(tail, in[c] + 8 * g)));
+        kept += static_cast<std::size_t>(std::popcount(unsigned(k)));
+    }
+#else
+    for (std::size_t j = 0; j < n; ++j) {  // branch-free: write always, advance when kept
+        index_out[kept] = static_cast<IndexOut>(index[j]);
+        for (std::size_t c = 0; c < Columns; ++c) out[c][kept] = in[c][j];
+        kept += (mask[j / 8] >> (j % 8)) & 1u;
+    }
+#endif
+    return kept;
 }
 
 }  // namespace spmhd::simd

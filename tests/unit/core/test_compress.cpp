@@ -6,6 +6,7 @@
 
 #include <spmhd/core/compress.hpp>
 
+#include <array>
 #include <cstdint>
 #include <random>
 #include <vector>
@@ -77,5 +78,46 @@ TEST_CASE("compress keeps the selected elements in order for doubles and indices
             std::vector<double> ref(n + simd::compress_slack);  // the scalar reference gives the same
             REQUIRE(simd::detail::compress_scalar(x.data(), n, mask.data(), ref.data()) == kx);
             for (std::size_t k = 0; k < kx; ++k) REQUIRE(ref[k] == out_x[k]);
+        }
+}
+
+TEST_CASE("compress_columns keeps the same elements as compress applied to each column", "[core][compress]") {
+    std::mt19937_64 rng(13);
+    constexpr std::size_t columns = 3;
+    for (std::size_t n : {0u, 1u, 7u, 8u, 9u, 24u, 31u, 200u})
+        for (double p : {0.0, 0.3, 0.7, 1.0}) {
+            const auto flags = keep_flags(n, p, rng);
+            std::vector<std::uint8_t> mask(simd::mask_bytes(n), 0);
+            for (std::size_t j = 0; j < n; ++j) mask[j / 8] |= static_cast<std::uint8_t>(flags[j] << (j % 8));
+            std::vector<std::int64_t> idx(n);
+            std::vector<std::vector<double>> col(columns, std::vector<double>(n));
+            for (std::size_t j = 0; j < n; ++j) {
+                idx[j] = std::int64_t(5 * j + 2);
+                for (std::size_t c = 0; c < columns; ++c) col[c][j] = double(c) + 0.25 * double(j);
+            }
+            // outputs appended after 3 elements already there, with a sentinel after the room of n + slack
+            const std::size_t offset = 3, room = offset + n + simd::compress_slack;
+            const double sentinel = -7.0;
+            std::vector<std::int64_t> out_i(room + 1, -1);
+            std::vector<std::vector<double>> out(columns, std::vector<double>(room + 1, sentinel));
+            std::array<const double*, columns> in_p;
+            std::array<double*, columns> out_p;
+            for (std::size_t c = 0; c < columns; ++c) {
+                in_p[c] = col[c].data();
+                out_p[c] = out[c].data() + offset;
+            }
+            const std::size_t kept =
+                simd::compress_columns(idx.data(), in_p, n, mask.data(), out_i.data() + offset, out_p);
+            std::vector<std::int64_t> want_i(n + simd::compress_slack);
+            REQUIRE(kept == simd::compress(idx.data(), n, mask.data(), want_i.data()));
+            for (std::size_t k = 0; k < kept; ++k) REQUIRE(out_i[offset + k] == want_i[k]);
+            for (std::size_t c = 0; c < columns; ++c) {
+                std::vector<double> want(n + simd::compress_slack);
+                REQUIRE(simd::compress(col[c].data(), n, mask.data(), want.data()) == kept);
+                for (std::size_t k = 0; k < kept; ++k) REQUIRE(out[c][offset + k] == want[k]);
+                for (std::size_t k = 0; k < offset; ++k) REQUIRE(out[c][k] == sentinel);  // nothing before
+                REQUIRE(out[c][room] == sentinel);                                          // nor past the room
+            }
+            REQUIRE(out_i[room] == -1);
         }
 }
