@@ -153,27 +153,40 @@ void append_within(const Box<Dim, Real>& box, const Vec<Dim, Real>& centre, cons
                    const Real* ms, const std::type_identity_t<std::array<const Real*, Dim>>& vs,
                    Candidates<Dim, Real>& c) {
     Real* g2 = c.gap2.data();
-    for (int k = 0; k < Dim; ++k) {  // squared distance from each particle's image to the box
-        const Real* xk = xs[static_cast<std::size_t>(k)];
-        const Real ck = centre[k], hk = half[k], L = box.length(k), halfL = Real(0.5) * L;
-        const bool img = c.image[static_cast<std::size_t>(k)];
+    // squared distance from each particle's image to the box, all directions in one loop (the minimum image as a
+    // select; half_L = infinity where c.image does not ask for it)
+    Real ck[Dim], hk[Dim], L[Dim], half_L[Dim];
+    for (int k = 0; k < Dim; ++k) {
+        ck[k] = centre[k];
+        hk[k] = half[k];
+        L[k] = box.length(k);
+        half_L[k] = c.image[static_cast<std::size_t>(k)] ? Real(0.5) * L[k] : std::numeric_limits<Real>::infinity();
+    }
 #pragma omp simd
-        for (std::size_t j = 0; j < len; ++j) {
-            Real dk = ck - xk[j];
-            if (img) dk = dk > halfL ? dk - L : (dk < -halfL ? dk + L : dk);
-            const Real gap = std::max(Real(0), std::abs(dk) - hk);
-            g2[j] = (k == 0 ? Real(0) : g2[j]) + gap * gap;
+    for (std::size_t j = 0; j < len; ++j) {
+        Real sum = 0;
+        for (int k = 0; k < Dim; ++k) {
+            Real dk = ck[k] - xs[static_cast<std::size_t>(k)][j];
+            dk = dk > half_L[k] ? dk - L[k] : (dk < -half_L[k] ? dk + L[k] : dk);
+            const Real gap = std::max(Real(0), std::abs(dk) - hk[k]);
+            sum += gap * gap;
         }
+        g2[j] = sum;
     }
     simd::mask_less(g2, rr, len, c.mask.data());
     const std::size_t n = c.count;
-    const std::size_t kept = simd::compress(index, len, c.mask.data(), c.index.data() + n);
-    simd::compress(ms, len, c.mask.data(), c.m.data() + n);
-    for (std::size_t k = 0; k < static_cast<std::size_t>(Dim); ++k) {
-        simd::compress(xs[k], len, c.mask.data(), c.x[k].data() + n);
-        simd::compress(vs[k], len, c.mask.data(), c.v[k].data() + n);
+    constexpr std::size_t D = static_cast<std::size_t>(Dim);
+    std::array<const Real*, 1 + 2 * D> in;  // m, x, v
+    std::array<Real*, 1 + 2 * D> out;
+    in[0] = ms;
+    out[0] = c.m.data() + n;
+    for (std::size_t k = 0; k < D; ++k) {
+        in[1 + k] = xs[k];
+        in[1 + D + k] = vs[k];
+        out[1 + k] = c.x[k].data() + n;
+        out[1 + D + k] = c.v[k].data() + n;
     }
-    c.count = n + kept;
+    c.count = n + simd::compress_columns(index, in, len, c.mask.data(), c.index.data() + n, out);
 }
 
 /// Start c as the (empty) candidates within `radius` of the box [lo, hi].
@@ -339,9 +352,9 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
                     out->resize(begin + nc + simd::compress_slack);  // capacity is kept between calls
                     neighbours::list_index_t* o = out->data() + begin;
                     simd::mask_less(c->r2.data(), R * h * R * h, nc, c->mask.data());
-                    std::size_t kept = simd::compress(c->index.data(), nc, c->mask.data(), o);
                     Real* r2_kept = c->gap2.data();  // (collect_candidates' scratch, free here)
-                    simd::compress(c->r2.data(), nc, c->mask.data(), r2_kept);
+                    std::size_t kept = simd::compress_columns(c->index.data(), std::array<const Real*, 1>{c->r2.data()},
+                                                              nc, c->mask.data(), o, std::array<Real*, 1>{r2_kept});
                     // the particle itself is the candidate at r = 0: removed, keeping the order
                     neighbours::list_index_t* self = std::find(o, o + kept, static_cast<neighbours::list_index_t>(a));
                     if (self != o + kept) {
