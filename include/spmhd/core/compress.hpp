@@ -47,88 +47,11 @@ inline std::size_t mask_count(const std::uint8_t* mask, std::size_t n) noexcept 
     return c;
 }
 
-namespace detail {
-template <class In, class Out>
-std::size_t compress_scalar(const In* in, std::size_t n, const std::uint8_t* mask, Out* out) noexcept {
-    std::size_t kept = 0;
-    for (std::size_t j = 0; j < n; ++j) {  // branch-free: write always, advance when kept
-        out[kept] = static_cast<Out>(in[j]);
-        kept += (mask[j / 8] >> (j % 8)) & 1u;
-    }
-    return kept;
-}
-}  // namespace detail
-
-/// out[0 .. k) = the in[j] with mask bit j set, in increasing j; returns k.  Reads no element at or past n; writes
-/// up to compress_slack elements past out + k.
-inline std::size_t compress(const double* in, std::size_t n, const std::uint8_t* mask, double* out) noexcept {
-#if defined(SPMHD_COMPRESS_AVX512)
-    std::size_t kept = 0, g = 0;
-    for (; 8 * g + 8 <= n; ++g) {
-        const __mmask8 k = mask[g];
-        _mm512_storeu_pd(out + kept, _mm512_maskz_compress_pd(k, _mm512_loadu_pd(in + 8 * g)));
-        kept += static_cast<std::size_t>(std::popcount(unsigned(k)));
-    }
-    if (8 * g < n) {
-        const __mmask8 tail = static_cast<__mmask8>((1u << (n - 8 * g)) - 1u), k = mask[g] & tail;
-        _mm512_storeu_pd(out + kept, _mm512_maskz_compress_pd(k, _mm512_maskz_loadu_pd(tail, in + 8 * g)));
-        kept += static_cast<std::size_t>(std::popcount(unsigned(k)));
-    }
-    return kept;
-#else
-    return detail::compress_scalar(in, n, mask, out);
-#endif
-}
-
-/// As compress(double), for 64-bit indices.
-inline std::size_t compress(const std::int64_t* in, std::size_t n, const std::uint8_t* mask, std::int64_t* out) noexcept {
-#if defined(SPMHD_COMPRESS_AVX512)
-    std::size_t kept = 0, g = 0;
-    for (; 8 * g + 8 <= n; ++g) {
-        const __mmask8 k = mask[g];
-        const __m512i v = _mm512_loadu_si512(in + 8 * g);
-        _mm512_storeu_si512(out + kept, _mm512_maskz_compress_epi64(k, v));
-        kept += static_cast<std::size_t>(std::popcount(unsigned(k)));
-    }
-    if (8 * g < n) {
-        const __mmask8 tail = static_cast<__mmask8>((1u << (n - 8 * g)) - 1u), k = mask[g] & tail;
-        const __m512i v = _mm512_maskz_loadu_epi64(tail, in + 8 * g);
-        _mm512_storeu_si512(out + kept, _mm512_maskz_compress_epi64(k, v));
-        kept += static_cast<std::size_t>(std::popcount(unsigned(k)));
-    }
-    return kept;
-#else
-    return detail::compress_scalar(in, n, mask, out);
-#endif
-}
-
-/// As compress(int64), narrowing each kept index to 32 bits (the caller has checked that they fit).
-inline std::size_t compress(const std::int64_t* in, std::size_t n, const std::uint8_t* mask, std::uint32_t* out) noexcept {
-#if defined(SPMHD_COMPRESS_AVX512)
-    std::size_t kept = 0, g = 0;
-    for (; 8 * g + 8 <= n; ++g) {
-        const __mmask8 k = mask[g];
-        const __m512i v = _mm512_maskz_compress_epi64(k, _mm512_loadu_si512(in + 8 * g));
-        _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + kept), _mm512_maskz_cvtepi64_epi32(__mmask8(0xff), v));
-        kept += static_cast<std::size_t>(std::popcount(unsigned(k)));
-    }
-    if (8 * g < n) {
-        const __mmask8 tail = static_cast<__mmask8>((1u << (n - 8 * g)) - 1u), k = mask[g] & tail;
-        const __m512i v = _mm512_maskz_compress_epi64(k, _mm512_maskz_loadu_epi64(tail, in + 8 * g));
-        _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + kept), _mm512_maskz_cvtepi64_epi32(__mmask8(0xff), v));
-        kept += static_cast<std::size_t>(std::popcount(unsigned(k)));
-    }
-    return kept;
-#else
-    return detail::compress_scalar(in, n, mask, out);
-#endif
-}
-
-/// As compress for an index column and `Columns` columns of doubles at once, by the same mask: index_out[0 .. k)
-/// and out[c][0 .. k) hold the kept elements of index and in[c]; returns k.  The indices are kept as 64-bit or
-/// narrowed to 32-bit (IndexOut std::uint32_t: the caller has checked that they fit).  One pass: each group of 8
-/// elements finds its kept count once, and the columns' compactions, independent of each other, overlap (compress
-/// per column waits, group after group, on its own running count).  Writes up to compress_slack elements past k.
+/// The compaction of an index column and `Columns` columns of doubles by one mask: index_out[0 .. k) and
+/// out[c][0 .. k) hold the index[j] and in[c][j] whose mask bit j is set, in increasing j; returns k.  The indices
+/// are kept as 64-bit or narrowed to 32-bit (IndexOut std::uint32_t: the caller has checked that they fit).  One
+/// pass: each group of 8 elements finds its kept count once, and the columns' compactions, independent of each
+/// other, overlap.  Reads no element at or past n; writes up to compress_slack elements past k.
 template <std::size_t Columns, class IndexOut>
 std::size_t compress_columns(const std::int64_t* index, const std::array<const double*, Columns>& in, std::size_t n,
                              const std::uint8_t* mask, IndexOut* index_out,

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
-// Stream compaction (core/compress.hpp): the kept elements, in order, for every length and mask, compared with the
-// scalar reference; nothing read at or past n.  This test is compiled with -march=native where the compiler accepts
+// Stream compaction (core/compress.hpp): the kept elements, in order, for every length and keep fraction, compared
+// with the elements picked one by one; nothing written before the output or past its room.  This test is compiled with -march=native where the compiler accepts
 // it (tests/CMakeLists.txt), so on an AVX-512 machine it checks the vector path against the scalar one.
 #include <catch2/catch.hpp>
 
@@ -43,49 +43,15 @@ TEST_CASE("mask_less sets bit j exactly when a[j] < bound, and no bit past n", "
     }
 }
 
-TEST_CASE("compress keeps the selected elements in order for doubles and indices", "[core][compress]") {
-    std::mt19937_64 rng(11);
-    for (std::size_t n : {0u, 1u, 5u, 8u, 13u, 16u, 17u, 64u, 333u})
-        for (double p : {0.0, 0.2, 0.5, 0.9, 1.0}) {
-            const auto flags = keep_flags(n, p, rng);
-            std::vector<std::uint8_t> mask(simd::mask_bytes(n), 0);
-            for (std::size_t j = 0; j < n; ++j) mask[j / 8] |= static_cast<std::uint8_t>(flags[j] << (j % 8));
-            std::vector<double> x(n);
-            std::vector<std::int64_t> idx(n);
-            for (std::size_t j = 0; j < n; ++j) {
-                x[j] = 0.5 + double(j);
-                idx[j] = std::int64_t(3 * j + 1);
-            }
-            std::vector<double> want_x;
-            std::vector<std::int64_t> want_i;
-            for (std::size_t j = 0; j < n; ++j)
-                if (flags[j]) { want_x.push_back(x[j]); want_i.push_back(idx[j]); }
-
-            std::vector<double> out_x(n + simd::compress_slack);
-            std::vector<std::int64_t> out_i(n + simd::compress_slack);
-            std::vector<std::uint32_t> out_u(n + simd::compress_slack);
-            const std::size_t kx = simd::compress(x.data(), n, mask.data(), out_x.data());
-            const std::size_t ki = simd::compress(idx.data(), n, mask.data(), out_i.data());
-            const std::size_t ku = simd::compress(idx.data(), n, mask.data(), out_u.data());
-            REQUIRE(kx == want_x.size());
-            REQUIRE(ki == want_i.size());
-            REQUIRE(ku == want_i.size());
-            for (std::size_t k = 0; k < kx; ++k) {
-                REQUIRE(out_x[k] == want_x[k]);
-                REQUIRE(out_i[k] == want_i[k]);
-                REQUIRE(out_u[k] == std::uint32_t(want_i[k]));
-            }
-            std::vector<double> ref(n + simd::compress_slack);  // the scalar reference gives the same
-            REQUIRE(simd::detail::compress_scalar(x.data(), n, mask.data(), ref.data()) == kx);
-            for (std::size_t k = 0; k < kx; ++k) REQUIRE(ref[k] == out_x[k]);
-        }
-}
-
-TEST_CASE("compress_columns keeps the same elements as compress applied to each column", "[core][compress]") {
-    std::mt19937_64 rng(13);
+namespace {
+/// compress_columns of `columns` columns and the index column (kept as Index) against the kept elements picked one
+/// by one from the flags, appended after 3 elements already there, with a sentinel after the room of n + slack.
+template <class Index>
+void check_compress_columns(std::uint64_t seed) {
+    std::mt19937_64 rng(seed);
     constexpr std::size_t columns = 3;
-    for (std::size_t n : {0u, 1u, 7u, 8u, 9u, 24u, 31u, 200u})
-        for (double p : {0.0, 0.3, 0.7, 1.0}) {
+    for (std::size_t n : {0u, 1u, 5u, 7u, 8u, 9u, 13u, 16u, 17u, 24u, 31u, 64u, 200u, 333u})
+        for (double p : {0.0, 0.2, 0.5, 0.9, 1.0}) {
             const auto flags = keep_flags(n, p, rng);
             std::vector<std::uint8_t> mask(simd::mask_bytes(n), 0);
             for (std::size_t j = 0; j < n; ++j) mask[j / 8] |= static_cast<std::uint8_t>(flags[j] << (j % 8));
@@ -95,10 +61,13 @@ TEST_CASE("compress_columns keeps the same elements as compress applied to each 
                 idx[j] = std::int64_t(5 * j + 2);
                 for (std::size_t c = 0; c < columns; ++c) col[c][j] = double(c) + 0.25 * double(j);
             }
-            // outputs appended after 3 elements already there, with a sentinel after the room of n + slack
+            std::vector<std::size_t> want;  // the kept positions, in order
+            for (std::size_t j = 0; j < n; ++j)
+                if (flags[j]) want.push_back(j);
+
             const std::size_t offset = 3, room = offset + n + simd::compress_slack;
             const double sentinel = -7.0;
-            std::vector<std::int64_t> out_i(room + 1, -1);
+            std::vector<Index> out_i(room + 1, Index(12345));
             std::vector<std::vector<double>> out(columns, std::vector<double>(room + 1, sentinel));
             std::array<const double*, columns> in_p;
             std::array<double*, columns> out_p;
@@ -108,16 +77,25 @@ TEST_CASE("compress_columns keeps the same elements as compress applied to each 
             }
             const std::size_t kept =
                 simd::compress_columns(idx.data(), in_p, n, mask.data(), out_i.data() + offset, out_p);
-            std::vector<std::int64_t> want_i(n + simd::compress_slack);
-            REQUIRE(kept == simd::compress(idx.data(), n, mask.data(), want_i.data()));
-            for (std::size_t k = 0; k < kept; ++k) REQUIRE(out_i[offset + k] == want_i[k]);
+            REQUIRE(kept == want.size());
+            for (std::size_t k = 0; k < kept; ++k) REQUIRE(out_i[offset + k] == Index(idx[want[k]]));
+            for (std::size_t k = 0; k < offset; ++k) REQUIRE(out_i[k] == Index(12345));  // nothing before
+            REQUIRE(out_i[room] == Index(12345));                                        // nor past the room
             for (std::size_t c = 0; c < columns; ++c) {
-                std::vector<double> want(n + simd::compress_slack);
-                REQUIRE(simd::compress(col[c].data(), n, mask.data(), want.data()) == kept);
-                for (std::size_t k = 0; k < kept; ++k) REQUIRE(out[c][offset + k] == want[k]);
-                for (std::size_t k = 0; k < offset; ++k) REQUIRE(out[c][k] == sentinel);  // nothing before
-                REQUIRE(out[c][room] == sentinel);                                          // nor past the room
+                for (std::size_t k = 0; k < kept; ++k) REQUIRE(out[c][offset + k] == col[c][want[k]]);
+                for (std::size_t k = 0; k < offset; ++k) REQUIRE(out[c][k] == sentinel);
+                REQUIRE(out[c][room] == sentinel);
             }
-            REQUIRE(out_i[room] == -1);
         }
+}
+}  // namespace
+
+TEST_CASE("compress_columns keeps the selected elements of every column in order, with 64-bit indices",
+          "[core][compress]") {
+    check_compress_columns<std::int64_t>(11);
+}
+
+TEST_CASE("compress_columns keeps the selected elements of every column in order, with indices narrowed to 32 bits",
+          "[core][compress]") {
+    check_compress_columns<std::uint32_t>(13);
 }
