@@ -6,10 +6,20 @@
 
 #include <array>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
 namespace spmhd {
+
+/// The minimum image of one separation component written as selects, for the vectorised pair loops: L the period
+/// and half_L = L/2, or infinity where no image is taken (Box::image_periods), so that there is no branch.  It gives
+/// what Box::minimum_image_component gives.  (Scalars, not a struct of the periods: GCC 12 does not vectorise the
+/// force loop when it reads them from one.)
+template <class Real>
+constexpr Real minimum_image_select(Real dk, Real L, Real half_L) noexcept {
+    return dk > half_L ? dk - L : (dk < -half_L ? dk + L : dk);
+}
 
 /// An axis-aligned domain [lo, hi].  In a periodic direction positions are wrapped into [lo, hi) and
 /// separations use the minimum image; in an open direction the bounds only bracket the particles.
@@ -44,6 +54,16 @@ struct Box {
         if (dk > Real(0.5) * L) dk -= L;
         else if (dk < Real(-0.5) * L) dk += L;
     }
+
+    /// For minimum_image_select: per direction k the period L[k] and half_L[k] = L[k]/2, or infinity where
+    /// image[k] is not set (normally image = periodic).
+    void image_periods(Real (&L)[Dim], Real (&half_L)[Dim], const std::array<bool, Dim>& image) const noexcept {
+        for (int k = 0; k < Dim; ++k) {
+            L[k] = length(k);
+            half_L[k] = image[static_cast<std::size_t>(k)] ? Real(0.5) * L[k] : std::numeric_limits<Real>::infinity();
+        }
+    }
+    void image_periods(Real (&L)[Dim], Real (&half_L)[Dim]) const noexcept { image_periods(L, half_L, periodic); }
 
     /// Wrap a coordinate in a periodic direction into [lo, hi).
     Real wrap(int k, Real xk) const noexcept {

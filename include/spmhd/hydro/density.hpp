@@ -66,7 +66,7 @@ struct Candidates {
     line_aligned_vector<Real> r2;                  ///< scratch: |r_ab|^2 for the current member a
     std::array<line_aligned_vector<Real>, Dim> d;  ///< scratch: r_ab for the current member a
     line_aligned_vector<Real> w;                   ///< scratch: m_b F_ab / r (kernel sums) for the current member
-    line_aligned_vector<std::uint8_t> mask;        ///< scratch: one bit per candidate (simd::compress)
+    line_aligned_vector<std::uint8_t> mask;        ///< scratch: one bit per candidate (simd::compress_columns)
     line_aligned_vector<Real> gap2;  ///< scratch of collect_candidates: squared distance to the group's box
     std::vector<std::pair<std::size_t, std::size_t>> runs;  ///< scratch of collect_candidates: slot ranges
     std::array<bool, Dim> image{};
@@ -153,21 +153,19 @@ void append_within(const Box<Dim, Real>& box, const Vec<Dim, Real>& centre, cons
                    const Real* ms, const std::type_identity_t<std::array<const Real*, Dim>>& vs,
                    Candidates<Dim, Real>& c) {
     Real* g2 = c.gap2.data();
-    // squared distance from each particle's image to the box, all directions in one loop (the minimum image as a
-    // select; half_L = infinity where c.image does not ask for it)
+    // squared distance from each particle's image to the box, all directions in one loop (the minimum image as
+    // selects, only in the directions where c.image asks for it)
     Real ck[Dim], hk[Dim], L[Dim], half_L[Dim];
     for (int k = 0; k < Dim; ++k) {
         ck[k] = centre[k];
         hk[k] = half[k];
-        L[k] = box.length(k);
-        half_L[k] = c.image[static_cast<std::size_t>(k)] ? Real(0.5) * L[k] : std::numeric_limits<Real>::infinity();
     }
+    box.image_periods(L, half_L, c.image);
 #pragma omp simd
     for (std::size_t j = 0; j < len; ++j) {
         Real sum = 0;
         for (int k = 0; k < Dim; ++k) {
-            Real dk = ck[k] - xs[static_cast<std::size_t>(k)][j];
-            dk = dk > half_L[k] ? dk - L[k] : (dk < -half_L[k] ? dk + L[k] : dk);
+            const Real dk = minimum_image_select(ck[k] - xs[static_cast<std::size_t>(k)][j], L[k], half_L[k]);
             const Real gap = std::max(Real(0), std::abs(dk) - hk[k]);
             sum += gap * gap;
         }
@@ -379,12 +377,12 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
                     for (int k = 0; k < Dim; ++k) {  // one unit-stride loop per direction; r2 = 0 + d0^2 + ...
                         const Real* xb = c->x[static_cast<std::size_t>(k)].data();
                         Real* d = c->d[static_cast<std::size_t>(k)].data();
-                        const Real xk = xa[k], L = box.length(k), halfL = Real(0.5) * L;
-                        const bool img = c->image[static_cast<std::size_t>(k)];
+                        const Real xk = xa[k], L = box.length(k), half_L = Real(0.5) * L;
+                        const bool img = c->image[static_cast<std::size_t>(k)];  // (no selects where not needed)
 #pragma omp simd
                         for (std::size_t j = 0; j < nc; ++j) {
                             Real dk = xk - xb[j];
-                            if (img) dk = dk > halfL ? dk - L : (dk < -halfL ? dk + L : dk);
+                            if (img) dk = minimum_image_select(dk, L, half_L);
                             d[j] = dk;
                             r2[j] = (k == 0 ? Real(0) : r2[j]) + dk * dk;
                         }

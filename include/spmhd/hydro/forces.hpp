@@ -116,11 +116,8 @@ ForceStats compute_forces(const Phys& phys, const Box<Dim, Real>& box, ParticleD
     constexpr bool evolve_u = Phys::eos_type::evolves_energy;
     const index_t n = ps.size();
     std::size_t npairs = 0;
-    Real L[Dim], half_L[Dim];  // the minimum image as selects (Box::minimum_image_component without its branch)
-    for (int k = 0; k < Dim; ++k) {
-        L[k] = box.length(k);
-        half_L[k] = box.periodic[k] ? Real(0.5) * box.length(k) : std::numeric_limits<Real>::infinity();
-    }
+    Real L[Dim], half_L[Dim];  // the minimum image without a branch (minimum_image_select)
+    box.image_periods(L, half_L);
 
     // scratch columns of the pair loop (see below): those summed first, the magnetic ones only with B (and the
     // cleaning gradient only with Dedner's), then v_sig's (a maximum)
@@ -225,8 +222,7 @@ ForceStats compute_forces(const Phys& phys, const Box<Dim, Real>& box, ParticleD
             rj.du = 0; rj.vsig = 0; rj.switch_sum = 0;
             Vec<Dim, Real> d;
             for (int k = 0; k < Dim; ++k) {
-                const Real dk = xa[k] - f[Rec::x + k][j];  // half_L = infinity in an open direction
-                d[k] = dk > half_L[k] ? dk - L[k] : (dk < -half_L[k] ? dk + L[k] : dk);
+                d[k] = minimum_image_select(xa[k] - f[Rec::x + k][j], L[k], half_L[k]);
             }
             const Real r = std::sqrt(d.squaredNorm());
             q.b = b;

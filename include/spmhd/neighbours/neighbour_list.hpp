@@ -305,10 +305,7 @@ void extra_pairs(const List& g, const Box<Dim, Real>& box, const Eigen::Array<Re
                  const Eigen::Array<Real, Eigen::Dynamic, 1>& h, Real R, CsrList& extra, ListWorkspace& ws) {
     const index_t n = g.particles();
     Real L[Dim], half_L[Dim];
-    for (int k = 0; k < Dim; ++k) {
-        L[k] = box.length(k);
-        half_L[k] = box.periodic[k] ? Real(0.5) * L[k] : std::numeric_limits<Real>::infinity();
-    }
+    box.image_periods(L, half_L);
     const Real* xk[Dim];
     for (int k = 0; k < Dim; ++k) xk[k] = x.col(k).data();
     const Real* hb_all = h.data();
@@ -342,8 +339,7 @@ void extra_pairs(const List& g, const Box<Dim, Real>& box, const Eigen::Array<Re
             auto outside_b = [&](list_index_t b) {  // the exact test: r2_ab as b's own density pass saw it
                 Real r2 = 0;
                 for (int k = 0; k < Dim; ++k) {
-                    Real dk = xk[k][b] - xa[k];
-                    dk = dk > half_L[k] ? dk - L[k] : (dk < -half_L[k] ? dk + L[k] : dk);
+                    const Real dk = minimum_image_select(xk[k][b] - xa[k], L[k], half_L[k]);
                     r2 += dk * dk;
                 }
                 const Real hb = hb_all[b];
