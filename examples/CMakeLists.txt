@@ -31,7 +31,8 @@ endforeach()
 
 # The timing driver is built as the benchmarks are (for this machine's vector width), so that its ns/particle/step
 # can be set beside other codes' and beside bench_step; the physics drivers keep the portable flags.
-option(SPMHD_TIMING_NATIVE "Compile examples/mhd_turbulence_box with -O3 -march=native -fno-math-errno" ON)
+option(SPMHD_TIMING_NATIVE "Compile examples/mhd_turbulence_box for this machine (SPMHD_NATIVE_FLAGS, as the benchmarks)" ON)
+include(SpmhdNativeFlags)
 if(SPMHD_TIMING_NATIVE AND TARGET mhd_turbulence_box)
-    target_compile_options(mhd_turbulence_box PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang,AppleClang>:-O3 -march=native -fno-math-errno>)
+    target_compile_options(mhd_turbulence_box PRIVATE "$<$<CXX_COMPILER_ID:GNU,Clang,AppleClang>:${SPMHD_NATIVE_FLAGS}>")
 endif()

@@ -3,12 +3,12 @@
 # Which pair loops the compiler vectorises: compiles benchmarks/bench_step.cpp (the default 3D MHD solver and the
 # hydro solver) with the benchmark flags and GCC's -fopt-info-vec, and prints the vectorised loops of the density
 # pass (hydro/density.hpp) and the force loop (hydro/forces.hpp) with their source lines.
-# Environment: CXX (default g++; GCC's report format), FLAGS (default "-O3 -march=native -fno-math-errno").
+# Environment: CXX (default g++; GCC's report format), FLAGS (default "-O3 -march=native -fno-math-errno -mprefer-vector-width=512", as cmake/SpmhdNativeFlags.cmake).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
 cxx="${CXX:-g++}"
-read -ra flags <<< "${FLAGS:--O3 -march=native -fno-math-errno}"
+read -ra flags <<< "${FLAGS:--O3 -march=native -fno-math-errno -mprefer-vector-width=512}"
 report=$(mktemp)
 trap 'rm -f "$report"' EXIT
 "$cxx" -std=c++20 "${flags[@]}" -fopenmp -DNDEBUG -DEIGEN_DONT_VECTORIZE -Iinclude -Ibenchmarks \
