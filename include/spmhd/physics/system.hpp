@@ -93,7 +93,9 @@ public:
     const PhaseTimes& phase_times() const noexcept { return times_; }
     void reset_phase_times() noexcept { times_ = PhaseTimes{}; }
 
-    /// Density (h-rho iteration) and equation of state; B = rho (B/rho) in MHD.
+    /// Density (h-rho iteration) and equation of state; B = rho (B/rho) in MHD.  After a drift, d(div v)/dt is the
+    /// change of div v since the last pass over the time drifted; a pass that throws (h that does not converge) leaves
+    /// it zero, not a half-made rate, so that a retry's drift predicts h to first order.
     void compute_density(bool solve_fixed = false) {
         using K = typename Phys::kernel_type;
         const index_t n = ps_.size();
@@ -105,8 +107,15 @@ public:
         {
             detail::PhaseTimer timer(times_.density);
             if (moved) ps_.ddivv_dt = ps_.divv;  // the last pass's div v, for the difference below
-            dstats_ = hydro::compute_density<K>(box_, ps_, tree_, real_type(phys_.hfact), real_type(phys_.h_tolerance),
-                                                phys_.max_h_iterations, solve_fixed, nullptr, &assembler_);
+            try {
+                dstats_ = hydro::compute_density<K>(box_, ps_, tree_, real_type(phys_.hfact),
+                                                    real_type(phys_.h_tolerance), phys_.max_h_iterations, solve_fixed,
+                                                    nullptr, &assembler_);
+            } catch (...) {
+                if (moved) ps_.ddivv_dt.setZero();  // it holds the last pass's div v, not a rate
+                drifted_ = 0;
+                throw;
+            }
         }
         detail::PhaseTimer timer(times_.update);
         if (solve_fixed)

@@ -89,3 +89,19 @@ TEST_CASE("a leapfrog step leaves the rate that the Cullen & Dehnen switch reads
         CHECK((ps.ddivv_dt - (ps.divv - divv0) / dt).abs().maxCoeff() == 0.0);
     }
 }
+
+TEST_CASE("a density pass that throws leaves d(div v)/dt zero, not the last pass's div v", "[physics][h]") {
+    auto sys = compressing_box();
+    const auto& ps = sys.particles();
+    sys.drift(0.01);
+    sys.compute_density();
+    REQUIRE(ps.ddivv_dt.abs().maxCoeff() > 0.1);  // a rate
+    sys.drift(0.01);
+    sys.physics().max_h_iterations = 1;  // and particles moved off the lattice: one Newton step cannot converge
+    for (spmhd::index_t a = 0; a < ps.size(); a += 2) sys.particles().x(a, 0) += 0.3 / 32;
+    CHECK_THROWS_AS(sys.compute_density(), spmhd::PhysicsError);
+    CHECK(ps.ddivv_dt.abs().maxCoeff() == 0.0);
+    sys.physics().max_h_iterations = 50;  // a retry without a drift keeps the zero rate
+    sys.compute_density();
+    CHECK(ps.ddivv_dt.abs().maxCoeff() == 0.0);
+}
