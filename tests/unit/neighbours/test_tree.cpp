@@ -40,6 +40,19 @@ spmhd::ParticleData<Dim, Dim> make_cloud(int n, bool clustered, unsigned seed) {
     return ps;
 }
 
+/// nx^3 particles at the cell centres of the unit cube, in lattice order (positions only).
+spmhd::ParticleData<3, 3> cell_centred_lattice(int nx) {
+    spmhd::ParticleData<3, 3> ps;
+    ps.resize(nx * nx * nx);
+    for (int i = 0; i < nx; ++i)
+        for (int j = 0; j < nx; ++j)
+            for (int k = 0; k < nx; ++k) {
+                const spmhd::index_t a = (i * nx + j) * nx + k;
+                ps.x(a, 0) = (i + 0.5) / nx; ps.x(a, 1) = (j + 0.5) / nx; ps.x(a, 2) = (k + 0.5) / nx;
+            }
+    return ps;
+}
+
 template <int Dim>
 std::set<std::pair<spmhd::index_t, spmhd::index_t>> pairs(const spmhd::neighbours::CsrList& l) {
     std::set<std::pair<spmhd::index_t, spmhd::index_t>> s;
@@ -192,14 +205,7 @@ TEST_CASE("Tree: leaves hold leaf_size/2 .. leaf_size particles whatever the lat
     // most leaves; a 16^3 lattice aligns (2x2x2 leaves)
     const int leaf = 16;
     for (const int nx : {20, 16}) {
-        spmhd::ParticleData<3, 3> ps;
-        ps.resize(nx * nx * nx);
-        for (int i = 0; i < nx; ++i)
-            for (int j = 0; j < nx; ++j)
-                for (int k = 0; k < nx; ++k) {
-                    const spmhd::index_t a = (i * nx + j) * nx + k;
-                    ps.x(a, 0) = (i + 0.5) / nx; ps.x(a, 1) = (j + 0.5) / nx; ps.x(a, 2) = (k + 0.5) / nx;
-                }
+        const auto ps = cell_centred_lattice(nx);
         const auto box = spmhd::Box<3>::fully_periodic(spmhd::Vec<3>::Zero(), spmhd::Vec<3>::Ones());
         spmhd::neighbours::Tree<3> tree;
         tree.build(box, ps.x, leaf);
@@ -227,14 +233,7 @@ TEST_CASE("Tree: leaves hold leaf_size/2 .. leaf_size particles whatever the lat
 TEST_CASE("Tree: clusters are runs of whole groups in order, of at most cluster_size particles when they hold several",
           "[neighbours][tree]") {
     for (const int nx : {16, 20}) {
-        spmhd::ParticleData<3, 3> ps;
-        ps.resize(nx * nx * nx);
-        for (int i = 0; i < nx; ++i)
-            for (int j = 0; j < nx; ++j)
-                for (int k = 0; k < nx; ++k) {
-                    const spmhd::index_t a = (i * nx + j) * nx + k;
-                    ps.x(a, 0) = (i + 0.5) / nx; ps.x(a, 1) = (j + 0.5) / nx; ps.x(a, 2) = (k + 0.5) / nx;
-                }
+        const auto ps = cell_centred_lattice(nx);
         const auto box = spmhd::Box<3>::fully_periodic(spmhd::Vec<3>::Zero(), spmhd::Vec<3>::Ones());
         spmhd::neighbours::Tree<3> tree;
         tree.build(box, ps.x, 16);
