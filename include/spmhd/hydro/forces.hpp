@@ -59,6 +59,16 @@ Real column_max(const Real* c, std::size_t n) noexcept {
     return std::max(even, odd);
 }
 
+/// The cleaning field of particle a as the pair terms use it: c_h psi with the variable cleaning speed (Tricco, Price
+/// & Bate 2016), psi with Dedner's or the constrained cleaning, zero without cleaning.
+template <class Phys, int Dim, int VDim, class Real>
+Real cleaning_psi(const ParticleData<Dim, VDim, Real>& ps, index_t a) noexcept {
+    constexpr divb::Kind clean = Phys::divb_kind;
+    if constexpr (clean == divb::Kind::constrained_varspeed) return ps.ch[a] * ps.psi[a];
+    else if constexpr (clean == divb::Kind::dedner || clean == divb::Kind::constrained) return ps.psi[a];
+    else return Real(0);
+}
+
 /// The fields of a neighbour b that the force loop reads, as one record per particle: the rows that
 /// simd::gather_transpose turns into the pair loop's contiguous neighbour columns (x and v and B take 3 slots
 /// whatever Dim and VDim; psi is the cleaning field as the pair term uses it: c_h psi with variable speed).
@@ -80,9 +90,7 @@ struct NeighbourRecord {
         if constexpr (Phys::magnetic) {
             for (int k = 0; k < 3; ++k) rec[B + k] = k < VDim ? ps.B(b, std::min(k, VDim - 1)) : Real(0);
             rec[alphaB] = ps.alphaB[b];
-            constexpr divb::Kind clean = Phys::divb_kind;
-            rec[psi] = clean == divb::Kind::constrained_varspeed ? ps.ch[b] * ps.psi[b]
-                       : clean == divb::Kind::dedner || clean == divb::Kind::constrained ? ps.psi[b] : Real(0);
+            rec[psi] = cleaning_psi<Phys>(ps, b);
         }
         if constexpr (Phys::nonideal_in_force_loop)
             for (int k = 0; k < 3; ++k) rec[D + k] = k < VDim ? ps.D(b, std::min(k, VDim - 1)) : Real(0);
@@ -165,8 +173,7 @@ ForceStats compute_forces(const Phys& phys, const Box<Dim, Real>& box, ParticleD
         [[maybe_unused]] Vec<Dim, Real> gradpsi_sum = Vec<Dim, Real>::Zero();
         constexpr divb::Kind clean = Phys::divb_kind;
         constexpr bool varspeed = clean == divb::Kind::constrained_varspeed;
-        if constexpr (clean == divb::Kind::dedner || clean == divb::Kind::constrained || varspeed)
-            psi_a = varspeed ? ps.ch[a] * ps.psi[a] : ps.psi[a];
+        if constexpr (Phys::magnetic) psi_a = detail::cleaning_psi<Phys>(ps, a);
         [[maybe_unused]] Mat<VDim, Dim, Real> gradB_sum = Mat<VDim, Dim, Real>::Zero();
         [[maybe_unused]] Vec<3, Real> Da = Vec<3, Real>::Zero();
         if constexpr (Phys::nonideal_in_force_loop)
