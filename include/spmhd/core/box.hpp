@@ -13,9 +13,9 @@
 namespace spmhd {
 
 /// The minimum image of one separation component written as selects, for the vectorised pair loops: L the period
-/// and half_L = L/2, or infinity where no image is taken (Box::image_periods), so that there is no branch.  It gives
-/// what Box::minimum_image_component gives.  (Scalars, not a struct of the periods: GCC 12 does not vectorise the
-/// force loop when it reads them from one.)
+/// and half_L = L/2, or infinity where no image is taken (Box::image_periods), so that there is no branch
+/// (Box::minimum_image_component calls it too).  Scalars, not a struct of the periods: GCC 12 does not vectorise the
+/// force loop when it reads them from one.
 template <class Real>
 constexpr Real minimum_image_select(Real dk, Real L, Real half_L) noexcept {
     return dk > half_L ? dk - L : (dk < -half_L ? dk + L : dk);
@@ -49,10 +49,7 @@ struct Box {
 
     /// The minimum image of one component d_k of a separation (unchanged in an open direction).
     void minimum_image_component(int k, Real& dk) const noexcept {
-        if (!periodic[k]) return;
-        const Real L = length(k);
-        if (dk > Real(0.5) * L) dk -= L;
-        else if (dk < Real(-0.5) * L) dk += L;
+        if (periodic[k]) dk = minimum_image_select(dk, length(k), Real(0.5) * length(k));
     }
 
     /// For minimum_image_select: per direction k the period L[k] and half_L[k] = L[k]/2, or infinity where
