@@ -344,12 +344,15 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
                         c = &own;
                     }
                 };
-                auto emit = [&](Real h) {  // the gather list at h (r2 of the candidates computed at this h)
-                    if (!lists) return;
-                    const std::size_t begin = out->size(), nc = c->size();
+                // the gather list at h (r2 of the candidates computed at this h); returns its length (the
+                // neighbours within R h, self excluded), also when no list is recorded
+                auto emit = [&](Real h) -> index_t {
+                    const std::size_t nc = c->size();
+                    simd::mask_less(c->r2.data(), R * h * R * h, nc, c->mask.data());
+                    if (!lists) return static_cast<index_t>(simd::mask_count(c->mask.data(), nc)) - 1;  // (self: r = 0)
+                    const std::size_t begin = out->size();
                     out->resize(begin + nc + simd::compress_slack);  // capacity is kept between calls
                     neighbours::list_index_t* o = out->data() + begin;
-                    simd::mask_less(c->r2.data(), R * h * R * h, nc, c->mask.data());
                     Real* r2_kept = c->gap2.data();  // (collect_candidates' scratch, free here)
                     std::size_t kept = simd::compress_columns(c->index.data(), std::array<const Real*, 1>{c->r2.data()},
                                                               nc, c->mask.data(), o, std::array<Real*, 1>{r2_kept});
@@ -370,6 +373,7 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
                     for (std::size_t k = 0; k < kept; ++k)
                         tg[k] = static_cast<std::uint8_t>(std::min(Real(255), r2_kept[k] * to_q8));
                     assemble.record(a, begin, kept);
+                    return static_cast<index_t>(kept);
                 };
                 auto squared_distances = [&] {
                     const std::size_t nc = c->size();
@@ -400,13 +404,14 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
                     continue;
                 }
 
-                // One pass over the candidates at h: the density sum, its h-derivative (grad-h term) and the
-                // neighbour count, and each candidate's m_b F_ab / r (without sigma/h^(d+1)) kept in c->w, so that
-                // the velocity-gradient sums are taken once, from the pass at which h converges (that pass also
-                // gives Omega).  Two loops, not one: the twelve sums of one loop do not fit the vector registers.
-                // Self included as the candidate at r = 0.
+                // One pass over the candidates at h: the density sum and its h-derivative (grad-h term), and each
+                // candidate's m_b F_ab / r (without sigma/h^(d+1)) kept in c->w, so that the velocity-gradient sums
+                // are taken once, from the pass at which h converges (that pass also gives Omega).  Two loops, not
+                // one: the eleven sums of one loop do not fit the vector registers.  Self included as the candidate
+                // at r = 0.  (The neighbour count is the gather list's length, from emit: as a third sum here it made
+                // GCC 12 keep every partial sum of this loop on the stack, a store and a reload per iteration.)
                 struct Sums {
-                    Real fsum = 0, gsum = 0, count = 0;  // sum m_b f(q), sum m_b (d f + q f'), neighbours
+                    Real fsum = 0, gsum = 0;  // sum m_b f(q), sum m_b (d f + q f')
                 };
                 auto evaluate = [&](Real h_eval) {
                     const std::size_t nc = c->size();
@@ -414,18 +419,17 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
                     const Real* r2 = c->r2.data();
                     const Real* mb = c->m.data();
                     Real* wb = c->w.data();
-                    Real fsum = 0, gsum = 0, count = 0;
-                    SPMHD_SIMD(reduction(+ : fsum, gsum, count))
+                    Real fsum = 0, gsum = 0;
+                    SPMHD_SIMD(reduction(+ : fsum, gsum))
                     for (std::size_t j = 0; j < nc; ++j) {
                         const Real r = std::sqrt(r2[j]);
                         const Real q = r * hinv;
                         const Real f = K::template f<Dim>(q), df = K::template df<Dim>(q);
                         fsum += mb[j] * f;
                         gsum += mb[j] * (Real(Dim) * f + q * df);
-                        count += (q < R && r > 0) ? Real(1) : Real(0);
                         wb[j] = r > 0 ? mb[j] * df / r : Real(0);
                     }
-                    return Sums{fsum, gsum, count};
+                    return Sums{fsum, gsum};
                 };
                 // sum_b m_b F_ab/r (v_a - v_b)^i r_ab^k over the candidates, from c->w of the last evaluate()
                 const Vec<VDim, Real> va = ps.vel(a);
@@ -511,7 +515,6 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
                 const Real rho = m_a * kernel::detail::ipow<Dim>(Real(hfact) / h);
                 const Real hinv_e = Real(1) / h_eval;
                 const Real rho_e = m_a * kernel::detail::ipow<Dim>(Real(hfact) * hinv_e);
-                nsum += static_cast<index_t>(last.count);
                 const Real norm = sigma * kernel::detail::ipow<Dim>(hinv_e);
                 const Real dsum_h = -norm * hinv_e * last.gsum;
                 const Real omega = Real(1) + h_eval / (Real(Dim) * rho_e) * dsum_h;
@@ -528,7 +531,7 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
                                               (divv / Real(Dim)) * Mat<Dim, Dim, Real>::Identity();
                 ps.divv[a] = divv;
                 ps.shear2[a] = (S.array() * S.array()).sum();
-                emit(h);
+                nsum += emit(h);
             }
         };
 #pragma omp for schedule(dynamic, 1)

@@ -25,6 +25,7 @@ TEMPLATE_TEST_CASE_SIG("density and h are consistent and solve the summation", "
     const auto& box = sys.box();
     const double hfact = sys.physics().hfact;
     double worst_sum = 0, worst_h = 0, worst_omega = 0;
+    spmhd::index_t neighbours = 0;  // pairs r_ab < R h_a, b != a
     for (spmhd::index_t a = 0; a < ps.size(); ++a) {
         double sum = 0, dsum = 0;
         for (spmhd::index_t b = 0; b < ps.size(); ++b) {  // brute force over everything
@@ -32,6 +33,7 @@ TEMPLATE_TEST_CASE_SIG("density and h are consistent and solve the summation", "
             box.minimum_image(d);
             sum += ps.m[b] * spmhd::kernel::w<spmhd::kernel::CubicSpline, Dim>(d.norm(), ps.h[a]);
             dsum += ps.m[b] * spmhd::kernel::dw_dh<spmhd::kernel::CubicSpline, Dim>(d.norm(), ps.h[a]);
+            neighbours += b != a && d.norm() < spmhd::kernel::CubicSpline::support * ps.h[a];
         }
         worst_sum = std::max(worst_sum, std::abs(sum - ps.rho[a]) / ps.rho[a]);
         worst_h = std::max(worst_h, std::abs(ps.h[a] - hfact * std::pow(ps.m[a] / ps.rho[a], 1.0 / Dim)) / ps.h[a]);
@@ -43,6 +45,15 @@ TEMPLATE_TEST_CASE_SIG("density and h are consistent and solve the summation", "
     CHECK(worst_h < 1e-12);
     CHECK(worst_omega < 1e-3);
     CHECK(sys.density_stats().max_iterations <= 10);
+    // the neighbour count of the stats: the gather list's length at the converged h, with a list recorded (the
+    // system's pass) and without one (a direct call, from these converged h)
+    CHECK(sys.density_stats().neighbour_sum == neighbours);
+    auto copy = ps;
+    spmhd::neighbours::Tree<Dim> tree;
+    tree.build(box, copy.x);
+    const auto direct = spmhd::hydro::compute_density<spmhd::kernel::CubicSpline>(
+        box, copy, tree, hfact, sys.physics().h_tolerance, sys.physics().max_h_iterations);
+    CHECK(direct.neighbour_sum == neighbours);
 }
 
 TEST_CASE("at a 1000:1 density contrast h and rho solve the summation, also where groups beside the dense region "
