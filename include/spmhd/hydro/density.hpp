@@ -534,7 +534,9 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
                 nsum += emit(h);
             }
         };
-#pragma omp for schedule(dynamic, 1)
+        // guided, as in the force loop: long runs of neighbouring clusters per thread (their candidates stay in its
+        // own caches), shorter towards the end for the balance
+#pragma omp for schedule(guided)
         for (index_t k = 0; k < nclusters; ++k) {
             const index_t g_first = grid.cluster_group_begin(k), g_last = grid.cluster_group_end(k);
             bool share = g_last - g_first > 1;  // candidates found once for the cluster, then filtered per group

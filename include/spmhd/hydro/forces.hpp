@@ -142,7 +142,10 @@ ForceStats compute_forces(const Phys& phys, const Box<Dim, Real>& box, ParticleD
     {
     line_aligned_vector<Real> scratch, nb_fields;  // pair columns; the neighbours' records as columns (whole lines)
     std::vector<neighbours::list_index_t> nb_scratch;  // a's neighbours, where the list keeps them in parts
-#pragma omp for schedule(dynamic, 64)
+    // guided: each thread takes long runs of consecutive slots (long stretches of the Morton curve, whose neighbour
+    // records stay in its own core's caches) and ever shorter ones towards the end, for the balance; chunks of 64
+    // handed out in turn split every stretch between the threads' caches (12% slower with 2 threads, same with 1)
+#pragma omp for schedule(guided)
     for (index_t slot = 0; slot < n; ++slot) {
         const index_t a = order ? order[slot] : slot;
         if (ps.is_fixed(a)) {
