@@ -70,10 +70,11 @@ Real cleaning_psi(const ParticleData<Dim, VDim, Real>& ps, index_t a) noexcept {
 
 /// The fields of a neighbour b that the force loop reads, as one record per particle: the rows that
 /// simd::gather_transpose turns into the pair loop's contiguous neighbour columns (x and v and B take 3 slots
-/// whatever Dim and VDim; psi is the cleaning field as the pair term uses it: c_h psi with variable speed).
+/// whatever Dim and VDim; hinv is 1/h, so that the pair loop multiplies instead of dividing; psi is the cleaning
+/// field as the pair term uses it: c_h psi with variable speed).
 template <class Phys>
 struct NeighbourRecord {
-    static constexpr std::size_t x = 0, h = 3, v = 4, m = 7, rho = 8, omega = 9, P = 10, cs = 11, u = 12, alpha = 13,
+    static constexpr std::size_t x = 0, hinv = 3, v = 4, m = 7, rho = 8, omega = 9, P = 10, cs = 11, u = 12, alpha = 13,
                                  divv = 14, B = 15, alphaB = 18, psi = 19, D = 20;
     static constexpr std::size_t fields = Phys::nonideal_in_force_loop ? 23 : Phys::magnetic ? 20 : 15;
     /// Records start every 4 numbers (32 bytes: 4 doubles) on a cache-line-aligned array, so that the transpose's
@@ -84,7 +85,7 @@ struct NeighbourRecord {
     static void fill(const ParticleData<Dim, VDim, Real>& ps, index_t b, Real* rec) noexcept {
         for (int k = 0; k < 3; ++k) rec[x + k] = k < Dim ? ps.x(b, std::min(k, Dim - 1)) : Real(0);
         for (int k = 0; k < 3; ++k) rec[v + k] = k < VDim ? ps.v(b, std::min(k, VDim - 1)) : Real(0);
-        rec[h] = ps.h[b]; rec[m] = ps.m[b]; rec[rho] = ps.rho[b]; rec[omega] = ps.omega[b]; rec[P] = ps.P[b];
+        rec[hinv] = Real(1) / ps.h[b]; rec[m] = ps.m[b]; rec[rho] = ps.rho[b]; rec[omega] = ps.omega[b]; rec[P] = ps.P[b];
         rec[cs] = ps.cs[b]; rec[u] = ps.u[b]; rec[alpha] = ps.alpha[b]; rec[divv] = ps.divv[b];
         if constexpr (Phys::magnetic) {
             for (int k = 0; k < 3; ++k) rec[B + k] = k < VDim ? ps.B(b, std::min(k, VDim - 1)) : Real(0);
@@ -235,14 +236,14 @@ ForceStats compute_forces(const Phys& phys, const Box<Dim, Real>& box, ParticleD
             }
             const Real r = std::sqrt(d.squaredNorm());
             q.b = b;
-            q.h_b = f[Rec::h][j];
-            const bool inside = ((r < Rha) | (r < R * q.h_b)) & (r > 0);
+            const Real hinv_b = f[Rec::hinv][j];
+            q.h_b = Real(1) / hinv_b;  // (for the pair terms that read it; none of ours does, so it is not computed)
+            const bool inside = ((r < Rha) | (r * hinv_b < R)) & (r > 0);
             const Real rinv = r > 0 ? Real(1) / r : Real(0);
             q.r = r;
             q.rhat = d * rinv;
             for (int k = 0; k < VDim; ++k) q.v_ab[k] = va[k] - f[Rec::v + k][j];
             q.vdotr = q.v_ab.template head<Dim>().dot(q.rhat);
-            const Real hinv_b = Real(1) / q.h_b;
             q.Fa = kernel::dw_dr_hinv<K, Dim>(r, hinv_a);
             q.Fb = kernel::dw_dr_hinv<K, Dim>(r, hinv_b);
             q.Wa = kernel::w_hinv<K, Dim>(r, hinv_a);
