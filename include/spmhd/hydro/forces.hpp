@@ -142,7 +142,6 @@ ForceStats compute_forces(const Phys& phys, const Box<Dim, Real>& box, ParticleD
 #pragma omp parallel reduction(+ : npairs)
     {
     line_aligned_vector<Real> scratch, nb_fields;  // pair columns; the neighbours' records as columns (whole lines)
-    std::vector<neighbours::list_index_t> nb_scratch;  // a's neighbours, where the list keeps them in parts
     // guided: each thread takes long runs of consecutive slots (long stretches of the Morton curve, whose neighbour
     // records stay in its own core's caches) and ever shorter ones towards the end, for the balance; chunks of 64
     // handed out in turn split every stretch between the threads' caches (12% slower with 2 threads, same with 1)
@@ -198,28 +197,44 @@ ForceStats compute_forces(const Phys& phys, const Box<Dim, Real>& box, ParticleD
         // writes from their records (not one hardware gather per field and pair).  Pairs beyond both kernels
         // (q >= R) and coincident particles contribute exactly zero through F = 0 and 1/r := 0; `inside` masks v_sig
         // and the count.
-        const std::size_t count = list.count(a);
-        const neighbours::list_index_t* nb;
+        // a's neighbours in one or two parts (neighbours::SymmetricList: gather(a), then extra(a), read in place)
+        const neighbours::list_index_t *nb1, *nb2 = nullptr;
+        std::size_t n1, n2 = 0;
         if constexpr (requires { list.begin(a); }) {
-            nb = list.begin(a);
-        } else {  // neighbours::SymmetricList: gather(a), then extra(a), copied together
-            if (nb_scratch.size() < count) nb_scratch.resize(count);
-            nb = list.copy(a, nb_scratch.data());
+            nb1 = list.begin(a);
+            n1 = list.count(a);
+        } else {
+            nb1 = list.gather->begin(a);
+            n1 = list.gather->count(a);
+            nb2 = list.extra->begin(a);
+            n2 = list.extra->count(a);
         }
+        const std::size_t count = n1 + n2;
         const std::size_t stride = (count + 7) / 8 * 8;
         if (scratch.size() < columns * stride) scratch.resize(columns * stride);
         Real* col[columns];
         for (std::size_t c = 0; c < columns; ++c) col[c] = scratch.data() + c * stride;
-        if (nb_fields.size() < Rec::fields * stride) nb_fields.resize(Rec::fields * stride);
-        Real* f[Rec::fields];  // f[field][j]: field of neighbour nb[j]
-        for (std::size_t c = 0; c < Rec::fields; ++c) f[c] = nb_fields.data() + c * stride;
-        simd::gather_transpose(records, Rec::stride, nb, count, Rec::fields, f);
-        // The loop runs to the padded length (a multiple of 8, no scalar remainder): the lanes past count repeat the
-        // last group's first neighbour (its record, from gather_transpose, and its index) and the sums leave them out.
-        const std::size_t last_group = count / 8 * 8;
+        // the records as columns, part by part: the second part's columns start at n1 and overwrite the first part's
+        // padding; its own padding reaches n1 + roundup8(n2) - 1 < stride + 8, and the lanes up to stride - 1 that
+        // it leaves (when n1 + roundup8(n2) < stride) repeat the last neighbour
+        const std::size_t field_stride = stride + 8;
+        if (nb_fields.size() < Rec::fields * field_stride) nb_fields.resize(Rec::fields * field_stride);
+        Real* f[Rec::fields];  // f[field][j]: field of neighbour j
+        for (std::size_t c = 0; c < Rec::fields; ++c) f[c] = nb_fields.data() + c * field_stride;
+        simd::gather_transpose(records, Rec::stride, nb1, n1, Rec::fields, f);
+        if (n2 > 0) {
+            Real* f2[Rec::fields];
+            for (std::size_t c = 0; c < Rec::fields; ++c) f2[c] = f[c] + n1;
+            simd::gather_transpose(records, Rec::stride, nb2, n2, Rec::fields, f2);
+            for (std::size_t j = n1 + (n2 + 7) / 8 * 8; j < stride; ++j)
+                for (std::size_t c = 0; c < Rec::fields; ++c) f[c][j] = f[c][count - 1];
+        }
+        // The loop runs to the padded length (a multiple of 8, no scalar remainder): the lanes past count repeat
+        // records of real neighbours (from gather_transpose, or the last one) and the sums leave them out.
         SPMHD_IVDEP
         for (std::size_t j = 0; j < stride; ++j) {
-            const index_t b = nb[j < count ? j : last_group];
+            const std::size_t jn = j < count ? j : count - 1;  // (only for the pair terms that read Pair::b)
+            const index_t b = jn < n1 ? nb1[jn] : nb2[jn - n1];
             // a's fields per lane, element by element (an aggregate copy of the Eigen members would block the
             // vectoriser's scalar replacement)
             Pair<Dim, VDim, Real> q;
