@@ -408,12 +408,6 @@ struct SymmetricList {
         for (const list_index_t* it = gather->begin(a); it != gather->end(a); ++it) f(index_t(*it));
         for (const list_index_t* it = extra->begin(a); it != extra->end(a); ++it) f(index_t(*it));
     }
-    /// Writes the neighbours of a, in order, to out (room for count(a)); returns out.
-    const list_index_t* copy(index_t a, list_index_t* out) const {
-        list_index_t* end = std::copy(gather->begin(a), gather->end(a), out);
-        std::copy(extra->begin(a), extra->end(a), end);
-        return out;
-    }
     /// The same list as one CsrList.
     CsrList flatten() const {
         CsrList l;
