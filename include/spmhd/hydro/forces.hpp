@@ -229,6 +229,21 @@ ForceStats compute_forces(const Phys& phys, const Box<Dim, Real>& box, ParticleD
             for (std::size_t j = n1 + (n2 + 7) / 8 * 8; j < stride; ++j)
                 for (std::size_t c = 0; c < Rec::fields; ++c) f[c][j] = f[c][count - 1];
         }
+        if (slot + 1 < n) {  // the next particle's neighbour records, towards L1, while this one computes
+            const index_t a_next = order ? order[slot + 1] : slot + 1;
+            auto touch = [&](const neighbours::list_index_t* it, const neighbours::list_index_t* end) {
+                for (; it != end; ++it) {
+                    const Real* r = records + static_cast<std::size_t>(*it) * Rec::stride;
+                    for (std::size_t o = 0; o < Rec::stride; o += 8) __builtin_prefetch(r + o);
+                }
+            };
+            if constexpr (requires { list.begin(a_next); }) {
+                touch(list.begin(a_next), list.end(a_next));
+            } else {
+                touch(list.gather->begin(a_next), list.gather->end(a_next));
+                touch(list.extra->begin(a_next), list.extra->end(a_next));
+            }
+        }
         // The loop runs to the padded length (a multiple of 8, no scalar remainder): the lanes past count repeat
         // records of real neighbours (from gather_transpose, or the last one) and the sums leave them out.
         SPMHD_IVDEP
