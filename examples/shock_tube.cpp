@@ -2,6 +2,7 @@
 // shock_tube: Riemann problems along x in 1D, 2D or 3D: Sod (hydro), Brio-Wu and Ryu-Jones 2A (MHD).
 #include "common/cli.hpp"
 #include "common/run.hpp"
+#include "shock_tube_options.hpp"
 
 #include <spmhd/spmhd.hpp>
 
@@ -72,18 +73,7 @@ int main(int argc, char** argv) {
                      "  brio-wu  Ryu & Jones 5A: (rho,P,By) = (1,1,1) | (0.125,0.1,-1), Bx = 0.75, gamma 2, t_end 0.1\n"
                      "  rj2a     Ryu & Jones 2A, seven discontinuities, gamma 5/3, t_end 0.2\n"
                      "Units: magnetic pressure B^2/2 (mu_0 = 1).");
-    args.option("problem", "sod", "the Riemann problem", {"sod", "brio-wu", "rj2a"})
-        .option("dim", "1", "spatial dimension", {"1", "2", "3"})
-        .option("nx", "400", "particles per unit length on the dense side (spacing 1/nx)")
-        .option("tend", "", "end time (default: the problem's)")
-        .option("out", "out/shock_tube", "output directory (created if missing)")
-        .option("av", "constant", "artificial-viscosity switch", {"constant", "morris-monaghan", "cullen-dehnen"})
-        .option("alpha", "1", "alpha (constant) or alpha_max (switches)")
-        .option("beta", "2", "beta of the viscous signal speed")
-        .option("alpha-u", "1", "artificial conductivity parameter")
-        .option("alpha-b", "1", "artificial resistivity parameter (MHD problems)")
-        .option("divb", "constrained-varspeed", "div B control scheme (MHD problems)",
-                {"none", "powell", "dedner", "constrained", "constrained-varspeed"});
+    cli::declare_shock_tube_options(args);
     return cli::run_main(args, [&] {
         if (!args.parse(argc, argv)) return;
         cli::dispatch_dim(static_cast<int>(args.integer("dim", 1, 3)), [&]<int D>() { run_switch<D>(args); });

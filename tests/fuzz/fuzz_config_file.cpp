@@ -9,6 +9,7 @@
 // leaves out).
 // Built and run by scripts/fuzz.sh (clang, -fsanitize=fuzzer,address,undefined); seeds in tests/fuzz/corpus/config_file/.
 #include "common/cli.hpp"
+#include "shock_tube_options.hpp"
 
 #include <cstddef>
 #include <cstdint>
@@ -34,21 +35,11 @@ bool spit(const std::string& path, const void* data, std::size_t size) {
 /// The options of examples/shock_tube.cpp (besides the common run control every driver has).
 cli::Parser shock_tube_parser() {
     cli::Parser args("fuzz_config_file", "the shock_tube driver's options");
-    args.option("problem", "sod", "the Riemann problem", {"sod", "brio-wu", "rj2a"})
-        .option("dim", "1", "spatial dimension", {"1", "2", "3"})
-        .option("nx", "400", "particles per unit length")
-        .option("tend", "", "end time")
-        .option("out", "out/shock_tube", "output directory")
-        .option("av", "constant", "artificial-viscosity switch", {"constant", "morris-monaghan", "cullen-dehnen"})
-        .option("alpha", "1", "alpha")
-        .option("beta", "2", "beta")
-        .option("alpha-u", "1", "artificial conductivity")
-        .option("alpha-b", "1", "artificial resistivity")
-        .option("divb", "constrained-varspeed", "div B control", {"none", "powell", "dedner", "constrained", "constrained-varspeed"});
+    cli::declare_shock_tube_options(args);
     return args;
 }
 
-/// Parses `--config path` and reads every option as the driver does; throws cli::UsageError on bad input.
+/// Parses `--config path` and reads every option as the driver does (examples/shock_tube.cpp, with its ranges); throws cli::UsageError on bad input.
 void parse_and_read(cli::Parser& args, const std::string& path) {
     std::string a0 = "fuzz_config_file", a1 = "--config", a2 = path;
     char* argv[] = {a0.data(), a1.data(), a2.data(), nullptr};
