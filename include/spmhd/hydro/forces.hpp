@@ -144,7 +144,8 @@ ForceStats compute_forces(const Phys& phys, const Box<Dim, Real>& box, ParticleD
     line_aligned_vector<Real> scratch, nb_fields;  // pair columns; the neighbours' records as columns (whole lines)
     // guided: each thread takes long runs of consecutive slots (long stretches of the Morton curve, whose neighbour
     // records stay in its own core's caches) and ever shorter ones towards the end, for the balance; chunks of 64
-    // handed out in turn split every stretch between the threads' caches (12% slower with 2 threads, same with 1)
+    // handed out in turn split every stretch between the threads' caches (the 2-thread force phase took 3% longer
+    // so on a quiet host, 13% on a loaded one; 1 thread: no difference)
 #pragma omp for schedule(guided)
     for (index_t slot = 0; slot < n; ++slot) {
         const index_t a = order ? order[slot] : slot;
