@@ -40,6 +40,25 @@ inline void mask_less(const double* a, double bound, std::size_t n, std::uint8_t
 #endif
 }
 
+/// Clear mask bit j where index[j] == value, j < n (e.g. a particle's own entry among its candidates).
+inline void mask_clear_equal(const std::int64_t* index, std::int64_t value, std::size_t n,
+                             std::uint8_t* mask) noexcept {
+#if defined(SPMHD_COMPRESS_AVX512)
+    const __m512i v = _mm512_set1_epi64(value);
+    std::size_t g = 0;
+    for (; 8 * g + 8 <= n; ++g)
+        mask[g] = static_cast<std::uint8_t>(mask[g] & ~_mm512_cmpeq_epi64_mask(_mm512_loadu_si512(index + 8 * g), v));
+    if (8 * g < n) {
+        const __mmask8 tail = static_cast<__mmask8>((1u << (n - 8 * g)) - 1u);
+        mask[g] = static_cast<std::uint8_t>(
+            mask[g] & ~_mm512_mask_cmpeq_epi64_mask(tail, _mm512_maskz_loadu_epi64(tail, index + 8 * g), v));
+    }
+#else
+    for (std::size_t j = 0; j < n; ++j)
+        if (index[j] == value) mask[j / 8] = static_cast<std::uint8_t>(mask[j / 8] & ~(1u << (j % 8)));
+#endif
+}
+
 /// Number of set bits of the mask of n elements.
 inline std::size_t mask_count(const std::uint8_t* mask, std::size_t n) noexcept {
     std::size_t c = 0;

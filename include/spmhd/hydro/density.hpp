@@ -350,20 +350,13 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
                     const std::size_t nc = c->size();
                     simd::mask_less(c->r2.data(), R * h * R * h, nc, c->mask.data());
                     if (!lists) return static_cast<index_t>(simd::mask_count(c->mask.data(), nc)) - 1;  // (self: r = 0)
+                    simd::mask_clear_equal(c->index.data(), a, nc, c->mask.data());  // the particle itself (r = 0)
                     const std::size_t begin = out->size();
                     out->resize(begin + nc + simd::compress_slack);  // capacity is kept between calls
                     neighbours::list_index_t* o = out->data() + begin;
                     Real* r2_kept = c->gap2.data();  // (collect_candidates' scratch, free here)
-                    std::size_t kept = simd::compress_columns(c->index.data(), std::array<const Real*, 1>{c->r2.data()},
-                                                              nc, c->mask.data(), o, std::array<Real*, 1>{r2_kept});
-                    // the particle itself is the candidate at r = 0: removed, keeping the order
-                    neighbours::list_index_t* self = std::find(o, o + kept, static_cast<neighbours::list_index_t>(a));
-                    if (self != o + kept) {
-                        const std::size_t s = static_cast<std::size_t>(self - o);
-                        std::copy(self + 1, o + kept, self);
-                        std::copy(r2_kept + s + 1, r2_kept + kept, r2_kept + s);
-                        --kept;
-                    }
+                    const std::size_t kept = simd::compress_columns(c->index.data(), std::array<const Real*, 1>{c->r2.data()},
+                                                                    nc, c->mask.data(), o, std::array<Real*, 1>{r2_kept});
                     out->resize(begin + kept);
                     // tags for neighbours::extra_pairs: q8 = floor(256 r^2/(R h)^2) < 256
                     tags->resize(begin + kept);

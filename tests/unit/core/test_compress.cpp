@@ -43,6 +43,26 @@ TEST_CASE("mask_less sets bit j exactly when a[j] < bound, and no bit past n", "
     }
 }
 
+TEST_CASE("mask_clear_equal clears exactly the bits of the entries equal to the value", "[core][compress]") {
+    std::mt19937_64 rng(9);
+    std::uniform_int_distribution<std::int64_t> pick(0, 5);
+    for (std::size_t n : {0u, 1u, 7u, 8u, 9u, 16u, 63u, 100u}) {
+        std::vector<std::int64_t> index(n);
+        for (auto& i : index) i = pick(rng);
+        std::vector<std::uint8_t> mask(simd::mask_bytes(n) + 1, 0xff);
+        for (std::size_t g = 0; g < simd::mask_bytes(n); ++g) mask[g] = static_cast<std::uint8_t>(rng());
+        const std::vector<std::uint8_t> before = mask;
+        simd::mask_clear_equal(index.data(), 3, n, mask.data());
+        for (std::size_t j = 0; j < n; ++j) {
+            const bool was = (before[j / 8] >> (j % 8)) & 1u, bit = (mask[j / 8] >> (j % 8)) & 1u;
+            REQUIRE(bit == (was && index[j] != 3));
+        }
+        for (std::size_t j = n; j < 8 * simd::mask_bytes(n); ++j)  // bits past n as they were
+            REQUIRE(((mask[j / 8] >> (j % 8)) & 1u) == ((before[j / 8] >> (j % 8)) & 1u));
+        REQUIRE(mask[simd::mask_bytes(n)] == 0xff);  // the byte after the mask is not written
+    }
+}
+
 namespace {
 /// compress_columns of `columns` columns and the index column (kept as Index) against the kept elements picked one
 /// by one from the flags, appended after 3 elements already there, with a sentinel after the room of n + slack.
