@@ -243,6 +243,27 @@ void filter_candidates(const Candidates<Dim, Real>& from, const Box<Dim, Real>& 
     const Vec<Dim, Real> centre = Real(0.5) * (lo + hi), half = Real(0.5) * (hi - lo);
     append_within(box, centre, half, radius * radius, from.size(), xs, from.index.data(), from.m.data(), vs, c);
 }
+
+/// Fill near with the candidates of `from` closer than `reach` to x_a, whose separations from x_a (from.r2, from.d)
+/// are computed: index, mass, r2, d and velocity, in from's order (positions are not copied).  reach must not exceed
+/// from's radius, and x_a must lie in from's box, so that near holds every particle within reach of x_a.
+template <int Dim, class Real>
+void keep_within(Candidates<Dim, Real>& from, const Vec<Dim, Real>& xa, Real reach, Candidates<Dim, Real>& near) {
+    begin_candidates(xa, xa, reach, near);
+    near.image = from.image;
+    near.reserve(from.size());
+    simd::mask_less(from.r2.data(), reach * reach, from.size(), from.mask.data());
+    constexpr std::size_t D = static_cast<std::size_t>(Dim);
+    std::array<const Real*, 2 + 2 * D> in;  // m, r2, d, v
+    std::array<Real*, 2 + 2 * D> out;
+    in[0] = from.m.data(), out[0] = near.m.data();
+    in[1] = from.r2.data(), out[1] = near.r2.data();
+    for (std::size_t k = 0; k < D; ++k) {
+        in[2 + k] = from.d[k].data(), out[2 + k] = near.d[k].data();
+        in[2 + D + k] = from.v[k].data(), out[2 + D + k] = near.v[k].data();
+    }
+    near.count = simd::compress_columns(from.index.data(), in, from.size(), from.mask.data(), near.index.data(), out);
+}
 }  // namespace detail
 
 /// Solve for h_a and rho_a of every free particle (Price 2012, section 2.2.2):
@@ -259,8 +280,9 @@ void filter_candidates(const Candidates<Dim, Real>& from, const Box<Dim, Real>& 
 /// `grid` is the neighbours::Tree of the current positions; its groups (single leaves or runs of sibling leaves) are
 /// the groups here, and its clusters (subtrees of a few groups) the units of work of the threads.
 /// Work is done per group: the candidates of all the group's particles (within 1.1 R h_max of its
-/// bounding box) are collected once into contiguous arrays, then each particle iterates on its own over them,
-/// so a converged particle costs nothing more.  A cluster of several groups walks the tree once, for the candidates
+/// bounding box) are collected once into contiguous arrays; each particle keeps those within 1.1 R h of itself (a
+/// compaction, so that its passes do not depend on the group's shape) and iterates on its own over them, so a
+/// converged particle costs nothing more.  A cluster of several groups walks the tree once, for the candidates
 /// of its own bounding box, and each group takes its candidates from those (the same particles in the same order).
 /// The sums are vectorised loops with the h-dependent factors taken out, W = sigma/h^d f(q) and
 /// dW/dh = -sigma/h^(d+1) (d f + q f'); the self term is candidate r = 0.  A particle
@@ -298,7 +320,7 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
 #pragma omp parallel reduction(max : max_it) reduction(+ : tot_it, nsum, split)
     {
         // per OS thread, kept between calls (no allocation in a steady state)
-        thread_local detail::Candidates<Dim, Real> shared, group, own;
+        thread_local detail::Candidates<Dim, Real> shared, group, own, near;
         neighbours::CsrAssembler::Buffer* out = lists ? &assemble.thread_buffer() : nullptr;
         neighbours::CsrAssembler::Tags* tags = lists ? &assemble.thread_tags() : nullptr;
         struct Bounds {
@@ -321,6 +343,9 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
         // The most candidates per member that a shared query (a cluster's or a group's) may hold: 10-40 in a
         // uniform region; beyond it, beside a much denser region, the smaller queries find far fewer.
         constexpr std::size_t most_candidates_per_member = 128;
+        // A member's kernel passes run over its candidates within near_margin R h (a margin for h to grow in the
+        // iteration without a new compaction: 1.33 times the volume of the kernel)
+        constexpr Real near_margin = Real(1.1);
         auto process_group = [&](index_t g, bool share) {
             const std::size_t first = grid.group_begin(g), last = grid.group_end(g);
             if (first == last) return;
@@ -337,26 +362,49 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
                 const index_t a = grid.index_of(slot);
                 const Vec<Dim, Real> xa = ps.pos(a);
                 const Real m_a = ps.m[a];
-                detail::Candidates<Dim, Real>* c = &group;
-                auto ensure = [&](Real reach) {  // candidates that hold every particle within reach of x_a
-                    if (!c->covers(xa, reach)) {
-                        detail::collect_candidates(grid, box, slots, xa, xa, std::min(Real(1.25) * reach, half_box), own);
-                        c = &own;
+                // src: the candidates of a (the group's, or its own where they do not cover its kernel); near: those
+                // of src closer than near_margin R h to x_a, over which the kernel passes run (in a uniform region
+                // 77 of the group's 160-200 in 3D, whatever the group's shape)
+                detail::Candidates<Dim, Real>* src = &group;
+                near.radius = Real(-1);  // (covers nothing yet)
+                auto squared_distances = [&](detail::Candidates<Dim, Real>& cs) {  // r_ab, |r_ab|^2 of cs
+                    const std::size_t nc = cs.size();
+                    Real* r2 = cs.r2.data();
+                    for (int k = 0; k < Dim; ++k) {  // one unit-stride loop per direction; r2 = 0 + d0^2 + ...
+                        const Real* xb = cs.x[static_cast<std::size_t>(k)].data();
+                        Real* d = cs.d[static_cast<std::size_t>(k)].data();
+                        const Real xk = xa[k], L = box.length(k), half_L = Real(0.5) * L;
+                        const bool img = cs.image[static_cast<std::size_t>(k)];  // (no selects where not needed)
+#pragma omp simd
+                        for (std::size_t j = 0; j < nc; ++j) {
+                            Real dk = xk - xb[j];
+                            if (img) dk = minimum_image_select(dk, L, half_L);
+                            d[j] = dk;
+                            r2[j] = (k == 0 ? Real(0) : r2[j]) + dk * dk;
+                        }
                     }
+                };
+                auto ensure = [&](Real reach) {  // near: every particle within reach of x_a, and those a little further
+                    if (!src->covers(xa, reach)) {
+                        detail::collect_candidates(grid, box, slots, xa, xa, std::min(Real(1.25) * reach, half_box), own);
+                        src = &own;
+                    }
+                    squared_distances(*src);
+                    detail::keep_within(*src, xa, std::min(near_margin * reach, src->radius), near);
                 };
                 // the gather list at h (r2 of the candidates computed at this h); returns its length (the
                 // neighbours within R h, self excluded), also when no list is recorded
                 auto emit = [&](Real h) -> index_t {
-                    const std::size_t nc = c->size();
-                    simd::mask_less(c->r2.data(), R * h * R * h, nc, c->mask.data());
-                    if (!lists) return static_cast<index_t>(simd::mask_count(c->mask.data(), nc)) - 1;  // (self: r = 0)
-                    simd::mask_clear_equal(c->index.data(), a, nc, c->mask.data());  // the particle itself (r = 0)
+                    const std::size_t nc = near.size();
+                    simd::mask_less(near.r2.data(), R * h * R * h, nc, near.mask.data());
+                    if (!lists) return static_cast<index_t>(simd::mask_count(near.mask.data(), nc)) - 1;  // (self: r = 0)
+                    simd::mask_clear_equal(near.index.data(), a, nc, near.mask.data());  // the particle itself (r = 0)
                     const std::size_t begin = out->size();
                     out->resize(begin + nc + simd::compress_slack);  // capacity is kept between calls
                     neighbours::list_index_t* o = out->data() + begin;
-                    Real* r2_kept = c->gap2.data();  // (collect_candidates' scratch, free here)
-                    const std::size_t kept = simd::compress_columns(c->index.data(), std::array<const Real*, 1>{c->r2.data()},
-                                                                    nc, c->mask.data(), o, std::array<Real*, 1>{r2_kept});
+                    Real* r2_kept = near.gap2.data();  // (collect_candidates' scratch, free here)
+                    const std::size_t kept = simd::compress_columns(near.index.data(), std::array<const Real*, 1>{near.r2.data()},
+                                                                    nc, near.mask.data(), o, std::array<Real*, 1>{r2_kept});
                     out->resize(begin + kept);
                     // tags for neighbours::extra_pairs: q8 = floor(256 r^2/(R h)^2) < 256
                     tags->resize(begin + kept);
@@ -368,37 +416,19 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
                     assemble.record(a, begin, kept);
                     return static_cast<index_t>(kept);
                 };
-                auto squared_distances = [&] {
-                    const std::size_t nc = c->size();
-                    Real* r2 = c->r2.data();
-                    for (int k = 0; k < Dim; ++k) {  // one unit-stride loop per direction; r2 = 0 + d0^2 + ...
-                        const Real* xb = c->x[static_cast<std::size_t>(k)].data();
-                        Real* d = c->d[static_cast<std::size_t>(k)].data();
-                        const Real xk = xa[k], L = box.length(k), half_L = Real(0.5) * L;
-                        const bool img = c->image[static_cast<std::size_t>(k)];  // (no selects where not needed)
-#pragma omp simd
-                        for (std::size_t j = 0; j < nc; ++j) {
-                            Real dk = xk - xb[j];
-                            if (img) dk = minimum_image_select(dk, L, half_L);
-                            d[j] = dk;
-                            r2[j] = (k == 0 ? Real(0) : r2[j]) + dk * dk;
-                        }
-                    }
-                };
                 if (ps.is_fixed(a) && !solve_fixed) {  // frozen: h, rho and Omega as solved at set-up
                     ps.divv[a] = 0;
                     ps.shear2[a] = 0;
                     ps.w_self[a] = m_a * sigma * f0 / kernel::detail::ipow<Dim>(ps.h[a]);
                     if (lists) {
                         ensure(R * ps.h[a]);
-                        squared_distances();
                         emit(ps.h[a]);
                     }
                     continue;
                 }
 
                 // One pass over the candidates at h: the density sum and its h-derivative (grad-h term), and each
-                // candidate's m_b F_ab / r (without sigma/h^(d+1)) kept in c->w, so that the velocity-gradient sums
+                // candidate's m_b F_ab / r (without sigma/h^(d+1)) kept in near.w, so that the velocity-gradient sums
                 // are taken once, from the pass at which h converges (that pass also gives Omega).  Two loops, not
                 // one: the eleven sums of one loop do not fit the vector registers.  Self included as the candidate
                 // at r = 0.  (The neighbour count is the gather list's length, from emit: as a third sum here it made
@@ -407,11 +437,11 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
                     Real fsum = 0, gsum = 0;  // sum m_b f(q), sum m_b (d f + q f')
                 };
                 auto evaluate = [&](Real h_eval) {
-                    const std::size_t nc = c->size();
+                    const std::size_t nc = near.size();
                     const Real hinv = Real(1) / h_eval;
-                    const Real* r2 = c->r2.data();
-                    const Real* mb = c->m.data();
-                    Real* wb = c->w.data();
+                    const Real* r2 = near.r2.data();
+                    const Real* mb = near.m.data();
+                    Real* wb = near.w.data();
                     Real fsum = 0, gsum = 0;
                     SPMHD_SIMD(reduction(+ : fsum, gsum))
                     for (std::size_t j = 0; j < nc; ++j) {
@@ -424,19 +454,19 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
                     }
                     return Sums{fsum, gsum};
                 };
-                // sum_b m_b F_ab/r (v_a - v_b)^i r_ab^k over the candidates, from c->w of the last evaluate()
+                // sum_b m_b F_ab/r (v_a - v_b)^i r_ab^k over the candidates, from near.w of the last evaluate()
                 const Vec<VDim, Real> va = ps.vel(a);
                 auto velocity_gradient_sums = [&](Real (&g)[3][3]) {
-                    const std::size_t nc = c->size();
+                    const std::size_t nc = near.size();
                     const std::size_t nd = static_cast<std::size_t>(Dim);
-                    const Real* wb = c->w.data();
+                    const Real* wb = near.w.data();
                     // unused directions read direction 0 with a zero weight (no branch in the loop)
-                    const Real* d0 = c->d[0].data();
-                    const Real* d1 = c->d[std::min<std::size_t>(1, nd - 1)].data();
-                    const Real* d2 = c->d[std::min<std::size_t>(2, nd - 1)].data();
-                    const Real* v0 = c->v[0].data();
-                    const Real* v1 = c->v[std::min<std::size_t>(1, nd - 1)].data();
-                    const Real* v2 = c->v[std::min<std::size_t>(2, nd - 1)].data();
+                    const Real* d0 = near.d[0].data();
+                    const Real* d1 = near.d[std::min<std::size_t>(1, nd - 1)].data();
+                    const Real* d2 = near.d[std::min<std::size_t>(2, nd - 1)].data();
+                    const Real* v0 = near.v[0].data();
+                    const Real* v1 = near.v[std::min<std::size_t>(1, nd - 1)].data();
+                    const Real* v2 = near.v[std::min<std::size_t>(2, nd - 1)].data();
                     const Real on1 = Dim > 1 ? Real(1) : Real(0), on2 = Dim > 2 ? Real(1) : Real(0);
                     const Real va0 = va[0], va1 = va[std::min(1, Dim - 1)], va2 = va[std::min(2, Dim - 1)];
                     Real g00 = 0, g01 = 0, g02 = 0, g10 = 0, g11 = 0, g12 = 0, g20 = 0, g21 = 0, g22 = 0;
@@ -464,8 +494,7 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
                 for (; it < max_iter; ++it) {
                     history[static_cast<std::size_t>(it % 8)] = h;
                     if (R * h > half_box) break;  // reported below: kernel larger than half the periodic box
-                    if (!c->covers(xa, R * h)) { ensure(R * h); squared_distances(); }
-                    else if (it == 0) squared_distances();
+                    if (!near.covers(xa, R * h)) ensure(R * h);
                     const Real hinv = Real(1) / h;
                     last = evaluate(h);
                     h_eval = h;
@@ -494,7 +523,7 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
                 max_it = std::max<index_t>(max_it, it);
                 tot_it += it;
                 if (!converged || !std::isfinite(h) || !(h > 0)) {
-                    const std::string msg = detail::h_failure_message(a, xa, it, R * h > half_box, c->size(), m_a, history);
+                    const std::string msg = detail::h_failure_message(a, xa, it, R * h > half_box, src->size(), m_a, history);
 #pragma omp critical(spmhd_density_error)
                     if (a < first_fail) { first_fail = a; fail_message = msg; }
                     if (lists) assemble.record(a, out->size(), 0);
@@ -504,7 +533,7 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
                 // h_eval, within the tolerance of h (Price 2012, eqs. 29 and 41)
                 Real g[3][3];
                 velocity_gradient_sums(g);  // (before ensure below may change the candidates)
-                if (!c->covers(xa, R * h)) { ensure(R * h); squared_distances(); }  // for the gather list at h
+                if (!near.covers(xa, R * h)) ensure(R * h);  // for the gather list at h
                 const Real rho = m_a * kernel::detail::ipow<Dim>(Real(hfact) / h);
                 const Real hinv_e = Real(1) / h_eval;
                 const Real rho_e = m_a * kernel::detail::ipow<Dim>(Real(hfact) * hinv_e);
@@ -546,6 +575,7 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
         shared.release_excess();
         group.release_excess();
         own.release_excess();
+        near.release_excess();
     }
     if (first_fail < n) throw PhysicsError("spmhd::compute_density: " + fail_message);
     if (gather) assemble.finish(*gather);
