@@ -68,20 +68,6 @@ Real cleaning_psi(const ParticleData<Dim, VDim, Real>& ps, index_t a) noexcept {
     else return Real(0);
 }
 
-/// Particle a's neighbours as at most two contiguous parts: a CsrList's one; a SymmetricList's gather(a), then
-/// extra(a), read where they lie.
-struct ListParts {
-    const neighbours::list_index_t* first = nullptr;
-    std::size_t n1 = 0;
-    const neighbours::list_index_t* second = nullptr;
-    std::size_t n2 = 0;
-};
-template <class List>
-ListParts list_parts(const List& list, index_t a) noexcept {
-    if constexpr (requires { list.begin(a); }) return {list.begin(a), list.count(a), nullptr, 0};
-    else return {list.gather->begin(a), list.gather->count(a), list.extra->begin(a), list.extra->count(a)};
-}
-
 /// The fields of a neighbour b that the force loop reads, as one record per particle: the rows that
 /// simd::gather_transpose turns into the pair loop's contiguous neighbour columns (x and v and B take 3 slots
 /// whatever Dim and VDim; hinv is 1/h, so that the pair loop multiplies instead of dividing; psi is the cleaning
@@ -212,7 +198,7 @@ ForceStats compute_forces(const Phys& phys, const Box<Dim, Real>& box, ParticleD
         // writes from their records (not one hardware gather per field and pair).  Pairs beyond both kernels
         // (q >= R) and coincident particles contribute exactly zero through F = 0 and 1/r := 0; `inside` masks v_sig
         // and the count.
-        const detail::ListParts parts = detail::list_parts(list, a);
+        const neighbours::ListParts parts = list.parts(a);
         const neighbours::list_index_t *nb1 = parts.first, *nb2 = parts.second;
         const std::size_t n1 = parts.n1, n2 = parts.n2;
         const std::size_t count = n1 + n2;
@@ -236,7 +222,7 @@ ForceStats compute_forces(const Phys& phys, const Box<Dim, Real>& box, ParticleD
                 for (std::size_t c = 0; c < Rec::fields; ++c) f[c][j] = f[c][count - 1];
         }
         if (slot + 1 < n) {  // the next particle's neighbour records, towards L1, while this one computes
-            const detail::ListParts next = detail::list_parts(list, order ? order[slot + 1] : slot + 1);
+            const neighbours::ListParts next = list.parts(order ? order[slot + 1] : slot + 1);
             auto touch = [&](const neighbours::list_index_t* part, std::size_t len) {
                 for (std::size_t k = 0; k < len; ++k) {
                     const Real* r = records + static_cast<std::size_t>(part[k]) * Rec::stride;

@@ -55,6 +55,15 @@ inline Team team() noexcept {
 /// bounds a system at 2^32 - 1 particles (checked where lists are built).
 using list_index_t = std::uint32_t;
 
+/// Particle a's neighbours as at most two contiguous parts, read where they lie: first[0 .. n1), then
+/// second[0 .. n2) (the view the pair loops take of a list, whatever its layout).
+struct ListParts {
+    const list_index_t* first = nullptr;
+    std::size_t n1 = 0;
+    const list_index_t* second = nullptr;
+    std::size_t n2 = 0;
+};
+
 /// Compressed-sparse-row list (Cabana's VerletLayoutCSR): neighbours of a are index[offset[a] .. offset[a+1]),
 /// in a fixed order; a particle is never its own neighbour.
 struct CsrList {
@@ -66,6 +75,8 @@ struct CsrList {
     const list_index_t* begin(index_t a) const noexcept { return index.data() + offset[static_cast<std::size_t>(a)]; }
     const list_index_t* end(index_t a) const noexcept { return index.data() + offset[static_cast<std::size_t>(a) + 1]; }
     std::size_t pairs() const noexcept { return index.size(); }
+    /// a's neighbours as one part.
+    ListParts parts(index_t a) const noexcept { return {begin(a), count(a), nullptr, 0}; }
 };
 
 /// Throws std::length_error when n particles do not fit list_index_t.
@@ -402,6 +413,10 @@ struct SymmetricList {
     index_t particles() const noexcept { return gather->particles(); }
     std::size_t count(index_t a) const noexcept { return gather->count(a) + extra->count(a); }
     std::size_t pairs() const noexcept { return gather->pairs() + extra->pairs(); }
+    /// a's neighbours as its two parts: gather(a), then extra(a).
+    ListParts parts(index_t a) const noexcept {
+        return {gather->begin(a), gather->count(a), extra->begin(a), extra->count(a)};
+    }
     /// f(b) for every neighbour b of a, in the list's order.
     template <class F>
     void for_each(index_t a, F&& f) const {
