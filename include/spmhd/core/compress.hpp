@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// Stream compaction ("left-packing"): the elements of a column whose mask bit is set, written contiguously in order.
+// Stream compaction ("left-packing"): the elements of a column whose mask bit is set, written contiguously in order;
+// with the masks it reads and the byte quantisation of the kept distances (the neighbour lists' tags).
 #pragma once
 
 #include <array>
@@ -56,6 +57,29 @@ inline void mask_clear_equal(const std::int64_t* index, std::int64_t value, std:
 #else
     for (std::size_t j = 0; j < n; ++j)
         if (index[j] == value) mask[j / 8] = static_cast<std::uint8_t>(mask[j / 8] & ~(1u << (j % 8)));
+#endif
+}
+
+/// out[j] = min(255, a[j] scale) truncated to a byte, j < n, for a[j] scale >= 0 (e.g. the tags q8 = floor(256 r^2 /
+/// (R h)^2) of a gather list).  Vectorised with a masked tail: a plain loop's vector body (64 bytes at a time, from
+/// GCC) is longer than a particle's list, which then takes the scalar remainder.
+inline void truncate_to_bytes(const double* a, double scale, std::size_t n, std::uint8_t* out) noexcept {
+#if defined(SPMHD_COMPRESS_AVX512)
+    // (the zero-masking forms throughout: GCC 12 warns about the undefined sources of the plain ones)
+    const __m512d s = _mm512_set1_pd(scale), top = _mm512_set1_pd(255);
+    auto quantise = [&](__m512d x) {  // 8 lanes: int32 of min(255, x scale)
+        return _mm512_maskz_cvttpd_epi32(0xFF, _mm512_maskz_min_pd(0xFF, _mm512_mul_pd(x, s), top));
+    };
+    std::size_t j = 0;
+    for (; j + 8 <= n; j += 8)
+        _mm_storel_epi64(reinterpret_cast<__m128i*>(out + j),
+                         _mm256_maskz_cvtepi32_epi8(0xFF, quantise(_mm512_loadu_pd(a + j))));
+    if (j < n) {
+        const __mmask8 tail = static_cast<__mmask8>((1u << (n - j)) - 1u);
+        _mm256_mask_cvtepi32_storeu_epi8(out + j, tail, quantise(_mm512_maskz_loadu_pd(tail, a + j)));
+    }
+#else
+    for (std::size_t j = 0; j < n; ++j) out[j] = static_cast<std::uint8_t>(a[j] * scale < 255 ? a[j] * scale : 255);
 #endif
 }
 

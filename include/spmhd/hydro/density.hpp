@@ -409,10 +409,7 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
                     // tags for neighbours::extra_pairs: q8 = floor(256 r^2/(R h)^2) < 256
                     tags->resize(begin + kept);
                     std::uint8_t* tg = tags->data() + begin;
-                    const Real to_q8 = Real(256) / (R * h * R * h);
-#pragma omp simd
-                    for (std::size_t k = 0; k < kept; ++k)
-                        tg[k] = static_cast<std::uint8_t>(std::min(Real(255), r2_kept[k] * to_q8));
+                    simd::truncate_to_bytes(r2_kept, Real(256) / (R * h * R * h), kept, tg);
                     assemble.record(a, begin, kept);
                     return static_cast<index_t>(kept);
                 };

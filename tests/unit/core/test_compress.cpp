@@ -43,6 +43,25 @@ TEST_CASE("mask_less sets bit j exactly when a[j] < bound, and no bit past n", "
     }
 }
 
+TEST_CASE("truncate_to_bytes gives min(255, a scale) truncated, for every length, and writes nothing past n",
+          "[core][compress]") {
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> u(0, 1.2);
+    for (std::size_t n : {0u, 1u, 7u, 8u, 9u, 16u, 63u, 100u}) {
+        std::vector<double> a(n);
+        for (auto& x : a) x = u(rng);
+        if (n > 2) a[0] = 0, a[1] = 254.5 / 256, a[2] = 1.0;  // q = 0, 254.5 -> 254, 256 -> 255
+        std::vector<std::uint8_t> out(n + 8, 0x5a);
+        simd::truncate_to_bytes(a.data(), 256.0, n, out.data());
+        for (std::size_t j = 0; j < n; ++j) {
+            const double q = a[j] * 256.0;
+            REQUIRE(out[j] == static_cast<std::uint8_t>(q < 255 ? q : 255));
+        }
+        if (n > 2) REQUIRE((out[0] == 0 && out[1] == 254 && out[2] == 255));
+        for (std::size_t j = n; j < n + 8; ++j) REQUIRE(out[j] == 0x5a);
+    }
+}
+
 TEST_CASE("mask_clear_equal clears exactly the bits of the entries equal to the value", "[core][compress]") {
     std::mt19937_64 rng(9);
     std::uniform_int_distribution<std::int64_t> pick(0, 5);
