@@ -237,7 +237,7 @@ TEST_CASE("Tree: clusters are runs of whole groups in order, of at most cluster_
         const auto box = spmhd::Box<3>::fully_periodic(spmhd::Vec<3>::Zero(), spmhd::Vec<3>::Ones());
         spmhd::neighbours::Tree<3> tree;
         tree.build(box, ps.x, 16);
-        REQUIRE(tree.cluster_size() == 64);
+        REQUIRE(tree.cluster_size() == 128);
         spmhd::index_t next = 0;
         std::size_t shared = 0;  // groups in clusters of several
         for (spmhd::index_t k = 0; k < tree.cluster_count(); ++k) {
