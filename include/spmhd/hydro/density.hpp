@@ -63,8 +63,8 @@ struct Candidates {
     line_aligned_vector<index_t> index;
     std::array<line_aligned_vector<Real>, Dim> x, v;
     line_aligned_vector<Real> m;
-    line_aligned_vector<Real> r2;                  ///< scratch: |r_ab|^2 for the current member a
-    std::array<line_aligned_vector<Real>, Dim> d;  ///< scratch: r_ab for the current member a
+    line_aligned_vector<Real> r2;                  ///< a member's near list: |r_ab|^2 to the member a (keep_within)
+    std::array<line_aligned_vector<Real>, Dim> d;  ///< a member's near list: r_ab (keep_within)
     line_aligned_vector<Real> w;                   ///< scratch: m_b F_ab / r (kernel sums) for the current member
     line_aligned_vector<std::uint8_t> mask;        ///< scratch: one bit per candidate (simd::compress_columns)
     line_aligned_vector<Real> gap2;  ///< scratch of collect_candidates: squared distance to the group's box
@@ -244,25 +244,33 @@ void filter_candidates(const Candidates<Dim, Real>& from, const Box<Dim, Real>& 
     append_within(box, centre, half, radius * radius, from.size(), xs, from.index.data(), from.m.data(), vs, c);
 }
 
-/// Fill near with the candidates of `from` closer than `reach` to x_a, whose separations from x_a (from.r2, from.d)
-/// are computed: index, mass, r2, d and velocity, in from's order (positions are not copied).  reach must not exceed
-/// from's radius, and x_a must lie in from's box, so that near holds every particle within reach of x_a.
+/// Fill near with the candidates of `from` closer than `reach` to x_a, with their separations from x_a: index, mass,
+/// r2 = |r_ab|^2, d = r_ab (minimum image in from's image directions) and velocity, in from's order (positions are
+/// not copied).  One pass (simd::compress_within): the separations of all of from's candidates are not stored.
+/// reach must not exceed from's radius, and x_a must lie in from's box, so that near holds every particle within
+/// reach of x_a.
 template <int Dim, class Real>
-void keep_within(Candidates<Dim, Real>& from, const Vec<Dim, Real>& xa, Real reach, Candidates<Dim, Real>& near) {
+void keep_within(const Box<Dim, Real>& box, const Candidates<Dim, Real>& from, const Vec<Dim, Real>& xa, Real reach,
+                 Candidates<Dim, Real>& near) {
     begin_candidates(xa, xa, reach, near);
     near.image = from.image;
     near.reserve(from.size());
-    simd::mask_less(from.r2.data(), reach * reach, from.size(), from.mask.data());
     constexpr std::size_t D = static_cast<std::size_t>(Dim);
-    std::array<const Real*, 2 + 2 * D> in;  // m, r2, d, v
-    std::array<Real*, 2 + 2 * D> out;
+    Real L[Dim], half_L[Dim];
+    box.image_periods(L, half_L, from.image);
+    std::array<Real, D> p, period, half_period;
+    std::array<const Real*, D> x;
+    std::array<Real*, D> d;
+    std::array<const Real*, 1 + D> in;  // m, v
+    std::array<Real*, 1 + D> out;
     in[0] = from.m.data(), out[0] = near.m.data();
-    in[1] = from.r2.data(), out[1] = near.r2.data();
     for (std::size_t k = 0; k < D; ++k) {
-        in[2 + k] = from.d[k].data(), out[2 + k] = near.d[k].data();
-        in[2 + D + k] = from.v[k].data(), out[2 + D + k] = near.v[k].data();
+        p[k] = xa[static_cast<int>(k)], period[k] = L[k], half_period[k] = half_L[k];
+        x[k] = from.x[k].data(), d[k] = near.d[k].data();
+        in[1 + k] = from.v[k].data(), out[1 + k] = near.v[k].data();
     }
-    near.count = simd::compress_columns(from.index.data(), in, from.size(), from.mask.data(), near.index.data(), out);
+    near.count = simd::compress_within<Dim>(x, p, period, half_period, reach * reach, from.index.data(), in,
+                                            from.size(), near.index.data(), near.r2.data(), d, out);
 }
 }  // namespace detail
 
@@ -367,30 +375,12 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
                 // 77 of the group's 160-200 in 3D, whatever the group's shape)
                 detail::Candidates<Dim, Real>* src = &group;
                 near.radius = Real(-1);  // (covers nothing yet)
-                auto squared_distances = [&](detail::Candidates<Dim, Real>& cs) {  // r_ab, |r_ab|^2 of cs
-                    const std::size_t nc = cs.size();
-                    Real* r2 = cs.r2.data();
-                    for (int k = 0; k < Dim; ++k) {  // one unit-stride loop per direction; r2 = 0 + d0^2 + ...
-                        const Real* xb = cs.x[static_cast<std::size_t>(k)].data();
-                        Real* d = cs.d[static_cast<std::size_t>(k)].data();
-                        const Real xk = xa[k], L = box.length(k), half_L = Real(0.5) * L;
-                        const bool img = cs.image[static_cast<std::size_t>(k)];  // (no selects where not needed)
-#pragma omp simd
-                        for (std::size_t j = 0; j < nc; ++j) {
-                            Real dk = xk - xb[j];
-                            if (img) dk = minimum_image_select(dk, L, half_L);
-                            d[j] = dk;
-                            r2[j] = (k == 0 ? Real(0) : r2[j]) + dk * dk;
-                        }
-                    }
-                };
                 auto ensure = [&](Real reach) {  // near: every particle within reach of x_a, and those a little further
                     if (!src->covers(xa, reach)) {
                         detail::collect_candidates(grid, box, slots, xa, xa, std::min(Real(1.25) * reach, half_box), own);
                         src = &own;
                     }
-                    squared_distances(*src);
-                    detail::keep_within(*src, xa, std::min(near_margin * reach, src->radius), near);
+                    detail::keep_within(box, *src, xa, std::min(near_margin * reach, src->radius), near);
                 };
                 // the gather list at h (r2 of the candidates computed at this h); returns its length (the
                 // neighbours within R h, self excluded), also when no list is recorded

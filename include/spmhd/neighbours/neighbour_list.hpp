@@ -6,6 +6,7 @@
 #include "spmhd/core/cache_line.hpp"
 #include "spmhd/core/compiler.hpp"
 #include "spmhd/core/errors.hpp"
+#include "spmhd/core/squared_distance.hpp"
 #include "spmhd/core/uninitialised.hpp"
 #include "spmhd/neighbours/cell_grid.hpp"
 
@@ -306,7 +307,7 @@ inline CsrList merge(const CsrList& g, const CsrList& s) {
 /// The pairs that complete a gather list |r_ab| < R h_a built by the density pass to the symmetric list
 /// |r_ab| < R max(h_a, h_b): extra(a) = the particles c with a in gather(c) but c not in gather(a), in increasing c.
 /// b is in gather(a) iff r2_ab < R h_a R h_a with r2_ab = sum_k d_k^2 over the minimum-image components in order
-/// (hydro::compute_density's test, bitwise), so c is in extra(a) iff r2_ca >= R h_a R h_a.  Only these few pairs are
+/// (hydro::compute_density's test, bitwise: both sum with add_square), so c is in extra(a) iff r2_ca >= R h_a R h_a.  Only these few pairs are
 /// stored: no transposed list.  The test runs as one vectorised loop per particle; where the density pass tagged each
 /// pair with its quantised r^2/(R h_a)^2 (CsrAssembler::tagged), only h_b is gathered and the exact test (positions
 /// gathered) runs for the few pairs that the tag cannot decide.  Each thread handles a contiguous block of particles
@@ -351,7 +352,7 @@ void extra_pairs(const List& g, const Box<Dim, Real>& box, const Eigen::Array<Re
                 Real r2 = 0;
                 for (int k = 0; k < Dim; ++k) {
                     const Real dk = minimum_image_select(xk[k][b] - xa[k], L[k], half_L[k]);
-                    r2 += dk * dk;
+                    r2 = add_square(r2, dk);
                 }
                 const Real hb = hb_all[b];
                 return !(r2 < R * hb * R * hb);

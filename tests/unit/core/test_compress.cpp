@@ -7,7 +7,9 @@
 #include <spmhd/core/compress.hpp>
 
 #include <array>
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -137,4 +139,58 @@ TEST_CASE("compress_columns keeps the selected elements of every column in order
 TEST_CASE("compress_columns keeps the selected elements of every column in order, with indices narrowed to 32 bits",
           "[core][compress]") {
     check_compress_columns<std::uint32_t>(13);
+}
+
+TEST_CASE("compress_within keeps the points closer than the bound, in order, with their minimum-image separations",
+          "[core][compress]") {
+    // points in a periodic unit square (x) by an open direction (y), around p = (0.95, 0.5): the minimum image in x
+    // brings points near x = 0 within reach; r2 is checked bitwise against the scalar sum of add_square
+    std::mt19937_64 rng(17);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    const std::array<double, 2> p{0.95, 0.5}, L{1.0, 1.0},
+        half_L{0.5, std::numeric_limits<double>::infinity()};
+    const double bound = 0.3 * 0.3;
+    for (std::size_t n : {0u, 1u, 7u, 8u, 9u, 16u, 23u, 100u, 257u}) {
+        std::vector<double> x0(n), x1(n), m(n);
+        std::vector<std::int64_t> idx(n);
+        for (std::size_t j = 0; j < n; ++j) {
+            x0[j] = unit(rng), x1[j] = unit(rng), m[j] = 1.0 + double(j);
+            idx[j] = std::int64_t(3 * j + 1);
+        }
+        // the expected kept points, one by one
+        std::vector<std::size_t> want;
+        std::vector<double> want_r2, want_d0, want_d1;
+        for (std::size_t j = 0; j < n; ++j) {
+            double d0 = p[0] - x0[j], d1 = p[1] - x1[j];
+            d0 = d0 > 0.5 ? d0 - 1.0 : (d0 < -0.5 ? d0 + 1.0 : d0);
+            const double r2 = spmhd::add_square(spmhd::add_square(0.0, d0), d1);
+            if (r2 < bound) want.push_back(j), want_r2.push_back(r2), want_d0.push_back(d0), want_d1.push_back(d1);
+        }
+        const std::size_t room = n + simd::compress_slack;
+        const double sentinel = -7.0;
+        std::vector<std::int64_t> out_i(room + 1, 12345);
+        std::vector<double> r2(room + 1, sentinel), d0(room + 1, sentinel), d1(room + 1, sentinel),
+            mo(room + 1, sentinel);
+        const std::size_t kept = simd::compress_within<2>({x0.data(), x1.data()}, p, L, half_L, bound, idx.data(),
+                                                          std::array<const double*, 1>{m.data()}, n, out_i.data(),
+                                                          r2.data(), {d0.data(), d1.data()},
+                                                          std::array<double*, 1>{mo.data()});
+        REQUIRE(kept == want.size());
+        for (std::size_t k = 0; k < kept; ++k) {
+            REQUIRE(out_i[k] == idx[want[k]]);
+            REQUIRE(mo[k] == m[want[k]]);
+            REQUIRE(r2[k] == want_r2[k]);
+            REQUIRE(d0[k] == want_d0[k]);
+            REQUIRE(d1[k] == want_d1[k]);
+            REQUIRE(std::abs(d0[k]) <= 0.5);  // the minimum image
+        }
+        REQUIRE(out_i[room] == 12345);  // nothing past the room
+        REQUIRE(r2[room] == sentinel);
+        REQUIRE(mo[room] == sentinel);
+        if (n >= 100) {  // some points are kept only through their periodic image
+            bool through_image = false;
+            for (std::size_t k = 0; k < kept; ++k) through_image = through_image || x0[want[k]] < 0.5;
+            REQUIRE(through_image);
+        }
+    }
 }
