@@ -5,8 +5,10 @@
 
 #include "spmhd/core/squared_distance.hpp"
 
+#include <algorithm>
 #include <array>
 #include <bit>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <type_traits>
@@ -137,48 +139,52 @@ std::size_t compress_columns(const std::int64_t* index, const std::array<const d
     return kept;
 }
 
-/// The compaction by distance to a point p of the n points x[k][j] (k < Dim): those with r2_j = |d_j|^2 < bound, where
-/// d_j = p - x_j takes the minimum image in direction k as minimum_image_select does (d -= L[k] where d > half_L[k],
-/// d += L[k] where d < -half_L[k]; half_L[k] infinite: no image), written contiguously in increasing j: their index,
-/// r2 and d, and the `Columns` columns in[c]; returns their number.  One pass over the points: the separations are
-/// computed and compacted in registers, 8 at a time, not first stored for all n; r2 sums the squares in order of k
-/// as add_square does (bitwise the same as a scalar search's).  Reads no element at or past n;
-/// writes up to compress_slack elements past the count.
-template <int Dim, std::size_t Columns>
-std::size_t compress_within(const std::array<const double*, Dim>& x, const std::array<double, Dim>& p,
-                            const std::array<double, Dim>& L, const std::array<double, Dim>& half_L, double bound,
-                            const std::int64_t* index, const std::array<const double*, Columns>& in, std::size_t n,
-                            std::int64_t* index_out, double* r2_out, const std::array<double*, Dim>& d_out,
-                            const std::array<double*, Columns>& out) noexcept {
+namespace detail {
+/// compress_within (ToBox false: distance to the point `centre`, separations and r2 written) and compress_within_box
+/// (ToBox true: distance to the box centre +- half, r2_out and d_out unused).
+template <bool ToBox, int Dim, std::size_t Columns>
+std::size_t compress_by_distance(const std::array<const double*, Dim>& x, const std::array<double, Dim>& centre,
+                                 const std::array<double, Dim>& half, const std::array<double, Dim>& L,
+                                 const std::array<double, Dim>& half_L, double bound, const std::int64_t* index,
+                                 const std::array<const double*, Columns>& in, std::size_t n, std::int64_t* index_out,
+                                 double* r2_out, const std::array<double*, Dim>& d_out,
+                                 const std::array<double*, Columns>& out) noexcept {
     constexpr std::size_t D = static_cast<std::size_t>(Dim);
     std::size_t kept = 0;
 #if defined(SPMHD_COMPRESS_AVX512)
-    const __m512d b = _mm512_set1_pd(bound);
-    __m512d pk[D], Lk[D], hk[D], nhk[D];
+    const __m512d b = _mm512_set1_pd(bound), zero = _mm512_setzero_pd();
+    __m512d ck[D], wk[D], Lk[D], hk[D], nhk[D];
     for (std::size_t k = 0; k < D; ++k) {
-        pk[k] = _mm512_set1_pd(p[k]);
+        ck[k] = _mm512_set1_pd(centre[k]);
+        wk[k] = _mm512_set1_pd(half[k]);
         Lk[k] = _mm512_set1_pd(L[k]);
         hk[k] = _mm512_set1_pd(half_L[k]);
         nhk[k] = _mm512_set1_pd(-half_L[k]);
     }
-    for (std::size_t j = 0; j < n; j += 8) {  // blocks of 8, the last one masked: separations, test, compaction
+    // (one loop, the last block masked: with a lambda for the block, called twice, the density phase took 17% longer)
+    for (std::size_t j = 0; j < n; j += 8) {  // blocks of 8: separations, test, then the compaction of what passes
         const __mmask8 lanes = j + 8 <= n ? __mmask8(0xFF) : static_cast<__mmask8>((1u << (n - j)) - 1u);
         __m512d d[D];
-        __m512d r2 = _mm512_setzero_pd();
+        __m512d r2 = zero;
         for (std::size_t k = 0; k < D; ++k) {
-            __m512d dk = _mm512_sub_pd(pk[k], _mm512_maskz_loadu_pd(lanes, x[k] + j));
+            __m512d dk = _mm512_sub_pd(ck[k], _mm512_maskz_loadu_pd(lanes, x[k] + j));
             const __mmask8 above = _mm512_cmp_pd_mask(dk, hk[k], _CMP_GT_OQ);
             const __mmask8 below = _mm512_cmp_pd_mask(dk, nhk[k], _CMP_LT_OQ);
             dk = _mm512_mask_sub_pd(dk, above, dk, Lk[k]);
             dk = _mm512_mask_add_pd(dk, below, dk, Lk[k]);
+            if constexpr (ToBox)  // the gap (the zero-masking form: GCC 12 warns about the plain one's undefined source)
+                dk = _mm512_maskz_max_pd(0xFF, zero, _mm512_sub_pd(_mm512_abs_pd(dk), wk[k]));
             d[k] = dk;
             r2 = _mm512_fmadd_pd(dk, dk, r2);
         }
         const __mmask8 keep = _mm512_mask_cmp_pd_mask(lanes, r2, b, _CMP_LT_OQ);
         if (keep == 0) continue;  // runs of far points (the candidates come in spatial order): no stores
-        _mm512_storeu_si512(index_out + kept, _mm512_maskz_compress_epi64(keep, _mm512_maskz_loadu_epi64(lanes, index + j)));
-        _mm512_storeu_pd(r2_out + kept, _mm512_maskz_compress_pd(keep, r2));
-        for (std::size_t k = 0; k < D; ++k) _mm512_storeu_pd(d_out[k] + kept, _mm512_maskz_compress_pd(keep, d[k]));
+        _mm512_storeu_si512(index_out + kept,
+                            _mm512_maskz_compress_epi64(keep, _mm512_maskz_loadu_epi64(lanes, index + j)));
+        if constexpr (!ToBox) {
+            _mm512_storeu_pd(r2_out + kept, _mm512_maskz_compress_pd(keep, r2));
+            for (std::size_t k = 0; k < D; ++k) _mm512_storeu_pd(d_out[k] + kept, _mm512_maskz_compress_pd(keep, d[k]));
+        }
         for (std::size_t c = 0; c < Columns; ++c)
             _mm512_storeu_pd(out[c] + kept, _mm512_maskz_compress_pd(keep, _mm512_maskz_loadu_pd(lanes, in[c] + j)));
         kept += static_cast<std::size_t>(std::popcount(unsigned(keep)));
@@ -187,18 +193,50 @@ std::size_t compress_within(const std::array<const double*, Dim>& x, const std::
     for (std::size_t j = 0; j < n; ++j) {  // branch-free: write always, advance when kept
         double r2 = 0;
         for (std::size_t k = 0; k < D; ++k) {
-            double dk = p[k] - x[k][j];
+            double dk = centre[k] - x[k][j];
             dk = dk > half_L[k] ? dk - L[k] : (dk < -half_L[k] ? dk + L[k] : dk);
-            d_out[k][kept] = dk;
+            if constexpr (ToBox) dk = std::max(0.0, std::abs(dk) - half[k]);
+            else d_out[k][kept] = dk;
             r2 = add_square(r2, dk);
         }
         index_out[kept] = index[j];
-        r2_out[kept] = r2;
+        if constexpr (!ToBox) r2_out[kept] = r2;
         for (std::size_t c = 0; c < Columns; ++c) out[c][kept] = in[c][j];
         kept += r2 < bound ? 1u : 0u;
     }
 #endif
     return kept;
+}
+}  // namespace detail
+
+/// The compaction by distance to a point p of the n points x[k][j] (k < Dim): those with r2_j = |d_j|^2 < bound, where
+/// d_j = p - x_j takes the minimum image in direction k as minimum_image_select does (d -= L[k] where d > half_L[k],
+/// d += L[k] where d < -half_L[k]; half_L[k] infinite: no image), written contiguously in increasing j: their index,
+/// r2 and d, and the `Columns` columns in[c]; returns their number.  One pass over the points: the separations are
+/// computed and compacted in registers, 8 at a time, not first stored for all n; r2 sums the squares in order of k
+/// as add_square does (bitwise the same as a scalar search's).  Reads no element at or past n; writes up to
+/// compress_slack elements past the count.
+template <int Dim, std::size_t Columns>
+std::size_t compress_within(const std::array<const double*, Dim>& x, const std::array<double, Dim>& p,
+                            const std::array<double, Dim>& L, const std::array<double, Dim>& half_L, double bound,
+                            const std::int64_t* index, const std::array<const double*, Columns>& in, std::size_t n,
+                            std::int64_t* index_out, double* r2_out, const std::array<double*, Dim>& d_out,
+                            const std::array<double*, Columns>& out) noexcept {
+    return detail::compress_by_distance<false, Dim, Columns>(x, p, std::array<double, Dim>{}, L, half_L, bound, index,
+                                                             in, n, index_out, r2_out, d_out, out);
+}
+
+/// As compress_within, for the distance to the box centre +- half: the points whose gaps g_k = max(0, |d_k| - half_k)
+/// (d as there, with the minimum image) have sum_k g_k^2 < bound, written as their index and the columns in[c] (the
+/// positions among them, when wanted).
+template <int Dim, std::size_t Columns>
+std::size_t compress_within_box(const std::array<const double*, Dim>& x, const std::array<double, Dim>& centre,
+                                const std::array<double, Dim>& half, const std::array<double, Dim>& L,
+                                const std::array<double, Dim>& half_L, double bound, const std::int64_t* index,
+                                const std::array<const double*, Columns>& in, std::size_t n, std::int64_t* index_out,
+                                const std::array<double*, Columns>& out) noexcept {
+    return detail::compress_by_distance<true, Dim, Columns>(x, centre, half, L, half_L, bound, index, in, n, index_out,
+                                                            nullptr, std::array<double*, Dim>{}, out);
 }
 
 }  // namespace spmhd::simd

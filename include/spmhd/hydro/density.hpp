@@ -67,7 +67,7 @@ struct Candidates {
     std::array<line_aligned_vector<Real>, Dim> d;  ///< a member's near list: r_ab (keep_within)
     line_aligned_vector<Real> w;                   ///< scratch: m_b F_ab / r (kernel sums) for the current member
     line_aligned_vector<std::uint8_t> mask;        ///< scratch: one bit per candidate (simd::compress_columns)
-    line_aligned_vector<Real> gap2;  ///< scratch of collect_candidates: squared distance to the group's box
+    line_aligned_vector<Real> r2_kept;  ///< scratch: the squared distances of a member's gather list (emit)
     std::vector<std::pair<std::size_t, std::size_t>> runs;  ///< scratch of collect_candidates: slot ranges
     std::array<bool, Dim> image{};
     Real radius = 0;
@@ -94,7 +94,7 @@ struct Candidates {
         if (index.size() > 2 * keep) {
             resize_columns(keep);
             auto shrink = [](auto& col) { col.shrink_to_fit(); };
-            shrink(index); shrink(m); shrink(r2); shrink(w); shrink(gap2); shrink(mask);
+            shrink(index); shrink(m); shrink(r2); shrink(w); shrink(r2_kept); shrink(mask);
             for (std::size_t k = 0; k < static_cast<std::size_t>(Dim); ++k) { shrink(x[k]); shrink(v[k]); shrink(d[k]); }
         }
         most = 0;
@@ -110,7 +110,7 @@ private:
         m.resize(n);
         r2.resize(n);
         w.resize(n);
-        gap2.resize(n);
+        r2_kept.resize(n);
         mask.resize(simd::mask_bytes(n));
         for (std::size_t k = 0; k < static_cast<std::size_t>(Dim); ++k) {
             x[k].resize(n); v[k].resize(n); d[k].resize(n);
@@ -145,35 +145,23 @@ struct SlotFields {
 };
 
 /// Append to c the particles of one contiguous range of `len` (positions xs, indices, masses ms, velocities vs) whose
-/// minimum image (in c.image's directions) lies within sqrt(rr) of the box (centre, half): a vectorised distance
-/// test, then a compaction of the particles that pass.  c must have room for c.count + len (Candidates::reserve).
+/// minimum image (in c.image's directions) lies within sqrt(rr) of the box (centre, half): the distance test and the
+/// compaction of the particles that pass in one pass (simd::compress_within_box).  c must have room for c.count + len
+/// (Candidates::reserve).
 template <int Dim, class Real>
 void append_within(const Box<Dim, Real>& box, const Vec<Dim, Real>& centre, const Vec<Dim, Real>& half, Real rr,
                    std::size_t len, const std::type_identity_t<std::array<const Real*, Dim>>& xs, const index_t* index,
                    const Real* ms, const std::type_identity_t<std::array<const Real*, Dim>>& vs,
                    Candidates<Dim, Real>& c) {
-    Real* g2 = c.gap2.data();
-    // squared distance from each particle's image to the box, all directions in one loop (the minimum image as
-    // selects, only in the directions where c.image asks for it)
-    Real ck[Dim], hk[Dim], L[Dim], half_L[Dim];
-    for (int k = 0; k < Dim; ++k) {
-        ck[k] = centre[k];
-        hk[k] = half[k];
-    }
-    box.image_periods(L, half_L, c.image);
-#pragma omp simd
-    for (std::size_t j = 0; j < len; ++j) {
-        Real sum = 0;
-        for (int k = 0; k < Dim; ++k) {
-            const Real dk = minimum_image_select(ck[k] - xs[static_cast<std::size_t>(k)][j], L[k], half_L[k]);
-            const Real gap = std::max(Real(0), std::abs(dk) - hk[k]);
-            sum += gap * gap;
-        }
-        g2[j] = sum;
-    }
-    simd::mask_less(g2, rr, len, c.mask.data());
-    const std::size_t n = c.count;
     constexpr std::size_t D = static_cast<std::size_t>(Dim);
+    Real L[Dim], half_L[Dim];
+    box.image_periods(L, half_L, c.image);
+    std::array<Real, D> ck, hk, period, half_period;
+    for (std::size_t k = 0; k < D; ++k) {
+        ck[k] = centre[static_cast<int>(k)], hk[k] = half[static_cast<int>(k)];
+        period[k] = L[k], half_period[k] = half_L[k];
+    }
+    const std::size_t n = c.count;
     std::array<const Real*, 1 + 2 * D> in;  // m, x, v
     std::array<Real*, 1 + 2 * D> out;
     in[0] = ms;
@@ -184,7 +172,8 @@ void append_within(const Box<Dim, Real>& box, const Vec<Dim, Real>& centre, cons
         out[1 + k] = c.x[k].data() + n;
         out[1 + D + k] = c.v[k].data() + n;
     }
-    c.count = n + simd::compress_columns(index, in, len, c.mask.data(), c.index.data() + n, out);
+    c.count = n + simd::compress_within_box<Dim>(xs, ck, hk, period, half_period, rr, index, in, len,
+                                                 c.index.data() + n, out);
 }
 
 /// Start c as the (empty) candidates within `radius` of the box [lo, hi].
@@ -392,7 +381,7 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
                     const std::size_t begin = out->size();
                     out->resize(begin + nc + simd::compress_slack);  // capacity is kept between calls
                     neighbours::list_index_t* o = out->data() + begin;
-                    Real* r2_kept = near.gap2.data();  // (collect_candidates' scratch, free here)
+                    Real* r2_kept = near.r2_kept.data();
                     const std::size_t kept = simd::compress_columns(near.index.data(), std::array<const Real*, 1>{near.r2.data()},
                                                                     nc, near.mask.data(), o, std::array<Real*, 1>{r2_kept});
                     out->resize(begin + kept);

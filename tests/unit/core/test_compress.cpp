@@ -194,3 +194,47 @@ TEST_CASE("compress_within keeps the points closer than the bound, in order, wit
         }
     }
 }
+
+TEST_CASE("compress_within_box keeps the points closer than the bound to a box, in order, through periodic images",
+          "[core][compress]") {
+    // the box [0.8, 1.0] x [0.4, 0.6] in a square periodic in x, open in y: a point's squared distance to it is the
+    // sum of its gaps max(0, |d_k| - half_k) squared, with the minimum image in x
+    std::mt19937_64 rng(19);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    const std::array<double, 2> centre{0.9, 0.5}, half{0.1, 0.1}, L{1.0, 1.0},
+        half_L{0.5, std::numeric_limits<double>::infinity()};
+    const double bound = 0.15 * 0.15;
+    for (std::size_t n : {0u, 1u, 7u, 8u, 9u, 16u, 23u, 100u, 257u}) {
+        std::vector<double> x0(n), x1(n);
+        std::vector<std::int64_t> idx(n);
+        for (std::size_t j = 0; j < n; ++j) x0[j] = unit(rng), x1[j] = unit(rng), idx[j] = std::int64_t(7 * j + 3);
+        std::vector<std::size_t> want;
+        for (std::size_t j = 0; j < n; ++j) {
+            double d0 = centre[0] - x0[j];
+            d0 = d0 > 0.5 ? d0 - 1.0 : (d0 < -0.5 ? d0 + 1.0 : d0);
+            const double g0 = std::max(0.0, std::abs(d0) - half[0]);
+            const double g1 = std::max(0.0, std::abs(centre[1] - x1[j]) - half[1]);
+            if (spmhd::add_square(spmhd::add_square(0.0, g0), g1) < bound) want.push_back(j);
+        }
+        const std::size_t room = n + simd::compress_slack;
+        const double sentinel = -7.0;
+        std::vector<std::int64_t> out_i(room + 1, 12345);
+        std::vector<double> o0(room + 1, sentinel), o1(room + 1, sentinel);
+        const std::size_t kept = simd::compress_within_box<2>(
+            {x0.data(), x1.data()}, centre, half, L, half_L, bound, idx.data(),
+            std::array<const double*, 2>{x0.data(), x1.data()}, n, out_i.data(), std::array<double*, 2>{o0.data(), o1.data()});
+        REQUIRE(kept == want.size());
+        for (std::size_t k = 0; k < kept; ++k) {
+            REQUIRE(out_i[k] == idx[want[k]]);
+            REQUIRE(o0[k] == x0[want[k]]);  // the positions, carried as columns
+            REQUIRE(o1[k] == x1[want[k]]);
+        }
+        REQUIRE(out_i[room] == 12345);
+        REQUIRE(o0[room] == sentinel);
+        if (n >= 100) {  // some points are kept only through their periodic image (x near 0, the box near 1)
+            bool through_image = false;
+            for (std::size_t k = 0; k < kept; ++k) through_image = through_image || x0[want[k]] < 0.2;
+            REQUIRE(through_image);
+        }
+    }
+}
