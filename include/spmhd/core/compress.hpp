@@ -172,7 +172,7 @@ std::size_t compress_by_distance(const std::array<const double*, Dim>& x, const 
             const __mmask8 below = _mm512_cmp_pd_mask(dk, nhk[k], _CMP_LT_OQ);
             dk = _mm512_mask_sub_pd(dk, above, dk, Lk[k]);
             dk = _mm512_mask_add_pd(dk, below, dk, Lk[k]);
-            if constexpr (ToBox)  // the gap (the zero-masking form: GCC 12 warns about the plain one's undefined source)
+            if constexpr (ToBox)  // the gap (the zero-masking form: GCC 12 warns of the plain one's undefined source)
                 dk = _mm512_maskz_max_pd(0xFF, zero, _mm512_sub_pd(_mm512_abs_pd(dk), wk[k]));
             d[k] = dk;
             r2 = _mm512_fmadd_pd(dk, dk, r2);

@@ -307,11 +307,12 @@ inline CsrList merge(const CsrList& g, const CsrList& s) {
 /// The pairs that complete a gather list |r_ab| < R h_a built by the density pass to the symmetric list
 /// |r_ab| < R max(h_a, h_b): extra(a) = the particles c with a in gather(c) but c not in gather(a), in increasing c.
 /// b is in gather(a) iff r2_ab < R h_a R h_a with r2_ab = sum_k d_k^2 over the minimum-image components in order
-/// (hydro::compute_density's test, bitwise: both sum with add_square), so c is in extra(a) iff r2_ca >= R h_a R h_a.  Only these few pairs are
-/// stored: no transposed list.  The test runs as one vectorised loop per particle; where the density pass tagged each
-/// pair with its quantised r^2/(R h_a)^2 (CsrAssembler::tagged), only h_b is gathered and the exact test (positions
-/// gathered) runs for the few pairs that the tag cannot decide.  Each thread handles a contiguous block of particles
-/// and the result is independent of the number of threads.  `g` is a CsrList or the density pass's CsrAssembler.
+/// (hydro::compute_density's test, bitwise: both sum with add_square), so c is in extra(a) iff r2_ca >= R h_a R h_a.
+/// Only these few pairs are stored: no transposed list.  The test runs as one vectorised loop per particle; where the
+/// density pass tagged each pair with its quantised r^2/(R h_a)^2 (CsrAssembler::tagged), only h_b is gathered and
+/// the exact test (positions gathered) runs for the few pairs that the tag cannot decide.  Each thread handles a
+/// contiguous block of particles and the result is independent of the number of threads.  `g` is a CsrList or the
+/// density pass's CsrAssembler.
 template <class List, int Dim, class Real>
 void extra_pairs(const List& g, const Box<Dim, Real>& box, const Eigen::Array<Real, Eigen::Dynamic, Dim>& x,
                  const Eigen::Array<Real, Eigen::Dynamic, 1>& h, Real R, CsrList& extra, ListWorkspace& ws) {

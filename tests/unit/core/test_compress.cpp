@@ -222,7 +222,8 @@ TEST_CASE("compress_within_box keeps the points closer than the bound to a box, 
         std::vector<double> o0(room + 1, sentinel), o1(room + 1, sentinel);
         const std::size_t kept = simd::compress_within_box<2>(
             {x0.data(), x1.data()}, centre, half, L, half_L, bound, idx.data(),
-            std::array<const double*, 2>{x0.data(), x1.data()}, n, out_i.data(), std::array<double*, 2>{o0.data(), o1.data()});
+            std::array<const double*, 2>{x0.data(), x1.data()}, n, out_i.data(),
+            std::array<double*, 2>{o0.data(), o1.data()});
         REQUIRE(kept == want.size());
         for (std::size_t k = 0; k < kept; ++k) {
             REQUIRE(out_i[k] == idx[want[k]]);
