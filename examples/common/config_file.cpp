@@ -22,6 +22,10 @@ namespace {
 ///    is_non_ascii_horizontal_whitespace() reaches __builtin_unreachable() for most code points in U+00A1..U+0499,
 ///    U+2D4E..U+3147 and U+FBA6..U+FEFE (marzer/tomlplusplus#190, #295; fixed upstream in #305).  Non-ASCII text
 ///    in strings and comments is read.
+///  * a value that starts with a digit and is followed on its line by more than a comment: toml++ reads a value of
+///    10 characters with `-` at the 5th and 8th (a date) followed by a space and a digit as the start of a
+///    date-time, and asserts (with NDEBUG assumes) that the character after that digit does not end a value
+///    (`t = 2000-01-01 0`).  A flat file has one value per line, so only blanks and a comment may follow a number.
 /// The scan follows TOML's strings and comments, so a valid flat file (key = number, string or boolean) is never
 /// refused by it; toml++ stops at the first error, so the scan only needs to agree with toml++ on the valid part of
 /// a file and on the token at which toml++ stops.
@@ -68,6 +72,17 @@ void check_toml_subset(const std::string& t, const std::string& source) {
         // taken as a plain character, so that non-ASCII text after it is refused: toml++ may read such a quote as
         // part of a malformed bare value (`0="é`), whose characters it tests for whitespace.
         const bool string_start = prev == '\n' || (prev == '.' && !eq_seen) || (prev == '=' && first_eq);
+        if (prev == '=' && first_eq && c >= '0' && c <= '9') {  // a value starting with a digit, then blanks
+            const auto value_end = [&](char e) {
+                return blank(e) || (e >= '\n' && e <= '\r') || e == ']' || e == '}' || e == ',' || e == '#';
+            };
+            std::size_t k = i;
+            while (k < n && !value_end(t[k])) ++k;
+            while (k < n && blank(t[k])) ++k;
+            if (k < n && t[k] != '#' && t[k] != '\n' && t[k] != '\r')
+                fail(line, "more than one value on the line (the file is flat: one key = value per line, then at "
+                           "most a comment)");
+        }
         first_eq = c == '=' && !eq_seen;
         eq_seen = eq_seen || c == '=';
         prev = c;
@@ -133,7 +148,8 @@ std::vector<ConfigEntry> read_config_file(const std::string& path) {
         if (auto i = node.as_integer()) {
             e = {k, std::to_string(i->get()), Kind::integer};
         } else if (auto f = node.as_floating_point()) {
-            e = {k, detail::number(f->get()), Kind::floating};
+            const double x = f->get();  // -0.0 as 0: printed "-0", it would read back as the integer 0
+            e = {k, detail::number(x == 0 ? 0.0 : x), Kind::floating};
         } else if (auto s = node.as_string()) {
             e = {k, s->get(), Kind::string};
         } else if (auto b = node.as_boolean()) {

@@ -84,6 +84,7 @@ elseif(MODE STREQUAL "config")
             "tend = true|key 'tend' of config '[^']*': expected a number, got the boolean true"
             "out = 3|key 'out' of config '[^']*': expected a string, got the integer 3"
             "nx = = 3|line 1, column"
+            "tend = 2000-01-01 0|line 1: more than one value on the line"
             "[section]\nnx = 16|key 'section' of config '[^']*' \\(line 1\\) is a table")
         string(REPLACE "|" ";" parts "${case}")
         list(GET parts 0 body)
