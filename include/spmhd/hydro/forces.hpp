@@ -78,9 +78,11 @@ struct NeighbourRecord {
     static constexpr std::size_t x = 0, hinv = 3, v = 4, m = 7, rho = 8, omega = 9, P = 10, cs = 11, u = 12, alpha = 13,
                                  divv = 14, B = 15, alphaB = 18, psi = 19, D = 20;
     static constexpr std::size_t fields = Phys::nonideal_in_force_loop ? 23 : Phys::magnetic ? 20 : 15;
-    /// Records start every 4 numbers (32 bytes: 4 doubles) on a cache-line-aligned array, so that the transpose's
-    /// 64- and 32-byte loads of a record straddle at most half as many lines as from malloc's 16-byte alignment.
-    static constexpr std::size_t stride = (fields + 3) / 4 * 4;
+    /// Records start every 8 numbers (64 bytes: 8 doubles) on a cache-line-aligned array, so that each of the
+    /// transpose's 64-byte loads lies in one cache line.  (Every 4 numbers, half of the MHD records, 20 numbers, began
+    /// mid-line and their loads straddled two lines: the force phase took 1.5-2.4% longer at 32^3, 64^3 and 1000:1;
+    /// the 4 numbers of padding cost 32 bytes per particle.)
+    static constexpr std::size_t stride = (fields + 7) / 8 * 8;
 
     template <int Dim, int VDim, class Real>
     static void fill(const ParticleData<Dim, VDim, Real>& ps, index_t b, Real* rec) noexcept {
