@@ -35,6 +35,9 @@ void check_toml_subset(const std::string& t, const std::string& source) {
     };
     const auto blank = [](char c) { return c == ' ' || c == '\t'; };
     const auto ascii = [](char c) { return static_cast<unsigned char>(c) < 0x80; };
+    const auto value_end = [&](char c) {  // toml++'s is_value_terminator, for ASCII
+        return blank(c) || (c >= '\n' && c <= '\r') || c == ']' || c == '}' || c == ',' || c == '#';
+    };
     const auto key_start = [](char c) {
         return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' || c == '-' ||
                c == '"' || c == '\'' || c == ']';
@@ -73,9 +76,6 @@ void check_toml_subset(const std::string& t, const std::string& source) {
         // part of a malformed bare value (`0="é`), whose characters it tests for whitespace.
         const bool string_start = prev == '\n' || (prev == '.' && !eq_seen) || (prev == '=' && first_eq);
         if (prev == '=' && first_eq && c >= '0' && c <= '9') {  // a value starting with a digit, then blanks
-            const auto value_end = [&](char e) {
-                return blank(e) || (e >= '\n' && e <= '\r') || e == ']' || e == '}' || e == ',' || e == '#';
-            };
             std::size_t k = i;
             while (k < n && !value_end(t[k])) ++k;
             while (k < n && blank(t[k])) ++k;
