@@ -2,13 +2,14 @@
 // The driver of scripts/ab-step.sh: alternates one step of side A and one of side B (B first on odd steps) and
 // prints each step's times and ratio B/A, then the median ratio over the steps after the first two.
 #include <algorithm>
+#include <array>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
 #include <vector>
 
-double ab_a(int nx, bool clustered, const std::string& phase);
-double ab_b(int nx, bool clustered, const std::string& phase);
+std::array<double, 5> ab_a(int nx, bool clustered);  // {step, neighbours, density, force, update}, ns/particle
+std::array<double, 5> ab_b(int nx, bool clustered);
 
 int main(int argc, char** argv) {
     if (argc != 5) {
@@ -18,9 +19,9 @@ int main(int argc, char** argv) {
     }
     const int nx = std::atoi(argv[1]), steps = std::atoi(argv[2]);
     const std::string phase = argv[3], layout = argv[4];
-    const bool known = phase == "step" || phase == "neighbours" || phase == "density" || phase == "force" ||
-                       phase == "update";
-    if (nx < 4 || steps < 3 || !known || (layout != "uniform" && layout != "clustered")) {
+    const std::array<std::string, 5> phases = {"step", "neighbours", "density", "force", "update"};
+    const auto which = static_cast<std::size_t>(std::find(phases.begin(), phases.end(), phase) - phases.begin());
+    if (nx < 4 || steps < 3 || which == phases.size() || (layout != "uniform" && layout != "clustered")) {
         std::fprintf(stderr, "ab: bad arguments (NX >= 4, STEPS >= 3, PHASE and LAYOUT as in the usage)\n");
         return 2;
     }
@@ -29,11 +30,11 @@ int main(int argc, char** argv) {
     for (int s = 0; s < steps; ++s) {
         double a = 0, b = 0;
         if (s % 2 == 0) {
-            a = ab_a(nx, clustered, phase);
-            b = ab_b(nx, clustered, phase);
+            a = ab_a(nx, clustered)[which];
+            b = ab_b(nx, clustered)[which];
         } else {
-            b = ab_b(nx, clustered, phase);
-            a = ab_a(nx, clustered, phase);
+            b = ab_b(nx, clustered)[which];
+            a = ab_a(nx, clustered)[which];
         }
         std::printf("step %3d  A %8.1f  B %8.1f ns/particle  B/A %.4f\n", s, a, b, b / a);
         if (s >= 2) ratios.push_back(b / a);

@@ -4,9 +4,9 @@
 // that revision's include directory, so that both copies live in one process under different namespaces.
 #include "common/fixture.hpp"
 
+#include <array>
 #include <chrono>
 #include <memory>
-#include <string>
 
 namespace {
 struct Flow {
@@ -16,9 +16,9 @@ struct Flow {
 std::unique_ptr<Flow> flow;  // built on the first call
 }  // namespace
 
-/// One leapfrog step of this side's flow (nx^3 particles, clustered or uniform); returns the wall time of `phase`
-/// ("step", or one of System::phase_times(): "neighbours", "density", "force", "update") in ns per particle.
-double AB_SIDE(int nx, bool clustered, const std::string& phase) {
+/// One leapfrog step of this side's flow (nx^3 particles, clustered or uniform); returns the wall times of the step
+/// and of System::phase_times()'s phases in ns per particle: {step, neighbours, density, force, update}.
+std::array<double, 5> AB_SIDE(int nx, bool clustered) {
     if (!flow)
         flow = std::make_unique<Flow>(Flow{bench::make_system<bench::MhdPhys>(
                                                nx, clustered ? bench::Layout::clustered : bench::Layout::uniform),
@@ -29,7 +29,6 @@ double AB_SIDE(int nx, bool clustered, const std::string& phase) {
     flow->stepper.step(sys);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const auto& t = sys.phase_times();
-    const double s = phase == "step" ? wall : phase == "neighbours" ? t.neighbours : phase == "density" ? t.density
-                   : phase == "force" ? t.force : t.update;
-    return s * 1e9 / double(sys.particles().size());
+    const double per = 1e9 / double(sys.particles().size());
+    return {wall * per, t.neighbours * per, t.density * per, t.force * per, t.update * per};
 }
