@@ -32,6 +32,28 @@ void column_sums_scalar(const Real* const* columns, std::size_t ncols, std::size
         out[k] = ((s[0] + s[1]) + (s[2] + s[3])) + ((s[4] + s[5]) + (s[6] + s[7]));
     }
 }
+#if defined(SPMHD_COLUMN_SUMS_AVX512)
+/// out[c] = the total of the 8 lanes of s[c], c < m <= 8, in the scalar definition's order: (l0 + l1), then + (l2 +
+/// l3), ...; the 8 vectors are reduced together (14 shuffles and 7 additions for 8 totals).
+inline void store_lane_totals(const __m512d (&s)[8], std::size_t m, double* out) noexcept {
+    const __m512i pair_lo = _mm512_set_epi64(13, 12, 5, 4, 9, 8, 1, 0);
+    const __m512i pair_hi = _mm512_set_epi64(15, 14, 7, 6, 11, 10, 3, 2);
+    const __m512i half_lo = _mm512_set_epi64(11, 10, 9, 8, 3, 2, 1, 0);
+    const __m512i half_hi = _mm512_set_epi64(15, 14, 13, 12, 7, 6, 5, 4);
+    __m512d t[4];
+    const __mmask8 all = 0xFF;  // (zero-masking forms: GCC 12 warns of the plain ones' undefined source)
+    for (int i = 0; i < 4; ++i)  // [a01 b01 a23 b23 a45 b45 a67 b67] for columns a = 2i, b = 2i + 1
+        t[i] = _mm512_add_pd(_mm512_maskz_unpacklo_pd(all, s[2 * i], s[2 * i + 1]),
+                             _mm512_maskz_unpackhi_pd(all, s[2 * i], s[2 * i + 1]));
+    __m512d u[2];
+    for (int i = 0; i < 2; ++i)  // [a0123 b c d a4567 b c d] for columns a .. d = 4i .. 4i + 3
+        u[i] = _mm512_add_pd(_mm512_permutex2var_pd(t[2 * i], pair_lo, t[2 * i + 1]),
+                             _mm512_permutex2var_pd(t[2 * i], pair_hi, t[2 * i + 1]));
+    const __m512d total = _mm512_add_pd(_mm512_permutex2var_pd(u[0], half_lo, u[1]),
+                                        _mm512_permutex2var_pd(u[0], half_hi, u[1]));
+    _mm512_mask_storeu_pd(out, static_cast<__mmask8>((1u << m) - 1u), total);
+}
+#endif
 }  // namespace detail
 
 /// out[k] = sum_{j < n} columns[k][j] for k < ncols.  A column is read in whole groups of 8, up to index
@@ -42,10 +64,6 @@ void column_sums(const Real* const* columns, std::size_t ncols, std::size_t n, R
     if constexpr (std::is_same_v<Real, double>) {
         const std::size_t full = n / 8 * 8;
         const __mmask8 tail = static_cast<__mmask8>((1u << (n - full)) - 1u);
-        const __m512i pair_lo = _mm512_set_epi64(13, 12, 5, 4, 9, 8, 1, 0);
-        const __m512i pair_hi = _mm512_set_epi64(15, 14, 7, 6, 11, 10, 3, 2);
-        const __m512i half_lo = _mm512_set_epi64(11, 10, 9, 8, 3, 2, 1, 0);
-        const __m512i half_hi = _mm512_set_epi64(15, 14, 13, 12, 7, 6, 5, 4);
         for (std::size_t k0 = 0; k0 < ncols; k0 += 8) {
             const std::size_t m = std::min<std::size_t>(8, ncols - k0);
             __m512d s[8];
@@ -56,19 +74,7 @@ void column_sums(const Real* const* columns, std::size_t ncols, std::size_t n, R
                     s[c] = _mm512_add_pd(s[c], _mm512_loadu_pd(col + j));
                 if (tail) s[c] = _mm512_add_pd(s[c], _mm512_maskz_loadu_pd(tail, col + full));
             }
-            // column c's lanes l = 0..7: (l0 + l1), then + (l2 + l3), ... as in the scalar definition
-            __m512d t[4];
-            const __mmask8 all = 0xFF;  // (zero-masking forms: GCC 12 warns of the plain ones' undefined source)
-            for (int i = 0; i < 4; ++i)  // [a01 b01 a23 b23 a45 b45 a67 b67] for columns a = 2i, b = 2i + 1
-                t[i] = _mm512_add_pd(_mm512_maskz_unpacklo_pd(all, s[2 * i], s[2 * i + 1]),
-                                     _mm512_maskz_unpackhi_pd(all, s[2 * i], s[2 * i + 1]));
-            __m512d u[2];
-            for (int i = 0; i < 2; ++i)  // [a0123 b c d a4567 b c d] for columns a .. d = 4i .. 4i + 3
-                u[i] = _mm512_add_pd(_mm512_permutex2var_pd(t[2 * i], pair_lo, t[2 * i + 1]),
-                                     _mm512_permutex2var_pd(t[2 * i], pair_hi, t[2 * i + 1]));
-            const __m512d total = _mm512_add_pd(_mm512_permutex2var_pd(u[0], half_lo, u[1]),
-                                                _mm512_permutex2var_pd(u[0], half_hi, u[1]));
-            _mm512_mask_storeu_pd(out + k0, static_cast<__mmask8>((1u << m) - 1u), total);
+            detail::store_lane_totals(s, m, out + k0);
         }
         return;
     }
