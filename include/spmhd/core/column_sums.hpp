@@ -7,6 +7,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <type_traits>
 #if defined(__AVX512F__)
@@ -31,6 +32,34 @@ void column_sums_scalar(const Real* const* columns, std::size_t ncols, std::size
             for (std::size_t l = 0; l < 8; ++l) s[l] += full + l < n ? c[full + l] : Real(0);
         out[k] = ((s[0] + s[1]) + (s[2] + s[3])) + ((s[4] + s[5]) + (s[6] + s[7]));
     }
+}
+/// s + u v, as one fused multiply-add where the target has one (as the vector path computes it), so that both paths
+/// give the same bits whatever the compiler's contraction setting.
+template <class Real>
+inline Real lane_multiply_add(Real u, Real v, Real s) noexcept {
+#if defined(__FMA__) || defined(__ARM_FEATURE_FMA)
+    return std::fma(u, v, s);
+#else
+    return s + u * v;
+#endif
+}
+/// The scalar definition of column_products: lane l of product (i, k) sums u[i][8 g + l] v[k][8 g + l] over whole
+/// groups g (lane_multiply_add), then the last group's lanes below n; the lanes are added as in column_sums_scalar.
+template <class Real>
+void column_products_scalar(const Real* const* u, std::size_t nu, const Real* const* v, std::size_t nv, std::size_t n,
+                            Real* out) noexcept {
+    const std::size_t full = n / 8 * 8;
+    for (std::size_t i = 0; i < nu; ++i)
+        for (std::size_t k = 0; k < nv; ++k) {
+            Real s[8] = {};
+            for (std::size_t j = 0; j < full; j += 8)
+                for (std::size_t l = 0; l < 8; ++l) s[l] = lane_multiply_add(u[i][j + l], v[k][j + l], s[l]);
+            if (full < n)  // (0 x 0 in the lanes past n, as the vector path's zero-masked loads give)
+                for (std::size_t l = 0; l < 8; ++l)
+                    s[l] = full + l < n ? lane_multiply_add(u[i][full + l], v[k][full + l], s[l])
+                                        : lane_multiply_add(Real(0), Real(0), s[l]);
+            out[i * nv + k] = ((s[0] + s[1]) + (s[2] + s[3])) + ((s[4] + s[5]) + (s[6] + s[7]));
+        }
 }
 #if defined(SPMHD_COLUMN_SUMS_AVX512)
 /// out[c] = the total of the 8 lanes of s[c], c < m <= 8, in the scalar definition's order: (l0 + l1), then + (l2 +
@@ -80,6 +109,42 @@ void column_sums(const Real* const* columns, std::size_t ncols, std::size_t n, R
     }
 #endif
     detail::column_sums_scalar(columns, ncols, n, out);
+}
+
+/// out[i nv + k] = sum_{j < n} u[i][j] v[k][j] for i < nu <= 3, k < nv <= 3: the sums of a 3 x 3 outer product over
+/// the pairs (e.g. the field gradient sum_b w_b (B_a - B_b) rhat^T) from its 3 + 3 factor columns, instead of 9
+/// product columns.  Read like column_sums (whole groups of 8; the entries past n are not added); each product's 8
+/// lanes are summed by fused multiply-adds where the target has them and added in column_sums' order, the same bits
+/// on either path (detail::column_products_scalar).
+template <class Real>
+void column_products(const Real* const* u, std::size_t nu, const Real* const* v, std::size_t nv, std::size_t n,
+                     Real* out) noexcept {
+#if defined(SPMHD_COLUMN_SUMS_AVX512)
+    if constexpr (std::is_same_v<Real, double>) {
+        const std::size_t full = n / 8 * 8;
+        const __mmask8 tail = static_cast<__mmask8>((1u << (n - full)) - 1u);
+        __m512d s[2][8];  // product p = i nv + k in s[p / 8][p % 8]
+        for (auto& half : s)
+            for (auto& lanes : half) lanes = _mm512_setzero_pd();
+        auto add_group = [&](std::size_t j, __mmask8 lanes) {
+            __m512d uj[3] = {_mm512_setzero_pd(), _mm512_setzero_pd(), _mm512_setzero_pd()}, vj[3] = {uj[0], uj[1], uj[2]};
+            for (std::size_t i = 0; i < nu; ++i) uj[i] = _mm512_maskz_loadu_pd(lanes, u[i] + j);
+            for (std::size_t k = 0; k < nv; ++k) vj[k] = _mm512_maskz_loadu_pd(lanes, v[k] + j);
+            for (std::size_t i = 0; i < nu; ++i)
+                for (std::size_t k = 0; k < nv; ++k) {
+                    const std::size_t p = i * nv + k;
+                    s[p / 8][p % 8] = _mm512_fmadd_pd(uj[i], vj[k], s[p / 8][p % 8]);
+                }
+        };
+        for (std::size_t j = 0; j < full; j += 8) add_group(j, 0xFF);
+        if (tail) add_group(full, tail);
+        const std::size_t products = nu * nv;
+        detail::store_lane_totals(s[0], std::min<std::size_t>(products, 8), out);
+        if (products > 8) detail::store_lane_totals(s[1], products - 8, out + 8);
+        return;
+    }
+#endif
+    detail::column_products_scalar(u, nu, v, nv, n, out);
 }
 
 }  // namespace spmhd::simd

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
-// Column sums (core/column_sums.hpp): every total equals the scalar definition bit for bit and the exact sum to
-// round-off, for any column count and length; the entries past n (here NaN) are never added; nothing is written past
-// out[ncols - 1].  Compiled with -march=native where the compiler accepts it (tests/CMakeLists.txt), so on an AVX-512
+// Column sums and products (core/column_sums.hpp): every total equals the scalar definition bit for bit and the exact
+// sum to round-off, for any column count and length; the entries past n (here NaN) are never added; nothing is written
+// past the last total.  Compiled with -march=native where the compiler accepts it (tests/CMakeLists.txt), so on an AVX-512
 // machine it checks the vector path against the scalar one.
 #include <catch2/catch.hpp>
 
@@ -37,4 +37,38 @@ TEST_CASE("column_sums adds each column's first n entries in the scalar definiti
             }
             REQUIRE(out[ncols] == -7.0);
         }
+}
+
+TEST_CASE("column_products sums each product of two columns in the scalar definition's order", "[core][column_sums]") {
+    namespace simd = spmhd::simd;
+    std::mt19937_64 rng(12);
+    std::uniform_real_distribution<double> value(-1.0, 1.0);
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    for (std::size_t nu : {1u, 2u, 3u})
+        for (std::size_t nv : {1u, 2u, 3u})
+            for (std::size_t n : {0u, 1u, 5u, 8u, 13u, 16u, 61u, 200u}) {
+                const std::size_t padded = (n + 7) / 8 * 8;
+                auto columns = [&](std::size_t count, std::vector<std::vector<double>>& store) {
+                    store.assign(count, std::vector<double>(padded));
+                    std::vector<const double*> c(count);
+                    for (std::size_t k = 0; k < count; ++k) {
+                        for (std::size_t j = 0; j < padded; ++j) store[k][j] = j < n ? value(rng) * double(1 + j % 3) : nan;
+                        c[k] = store[k].data();
+                    }
+                    return c;
+                };
+                std::vector<std::vector<double>> us, vs;
+                const std::vector<const double*> u = columns(nu, us), v = columns(nv, vs);
+                std::vector<double> out(nu * nv + 1, -7.0), reference(nu * nv);
+                simd::column_products(u.data(), nu, v.data(), nv, n, out.data());
+                simd::detail::column_products_scalar(u.data(), nu, v.data(), nv, n, reference.data());
+                for (std::size_t i = 0; i < nu; ++i)
+                    for (std::size_t k = 0; k < nv; ++k) {
+                        long double exact = 0;
+                        for (std::size_t j = 0; j < n; ++j) exact += (long double)us[i][j] * vs[k][j];
+                        REQUIRE(out[i * nv + k] == reference[i * nv + k]);  // the same bits as the scalar definition
+                        REQUIRE(std::abs(out[i * nv + k] - double(exact)) <= 1e-14 * (1.0 + double(n)));
+                    }
+                REQUIRE(out[nu * nv] == -7.0);
+            }
 }
