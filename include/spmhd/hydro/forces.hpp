@@ -131,10 +131,11 @@ ForceStats compute_forces(const Phys& phys, const Box<Dim, Real>& box, ParticleD
     box.image_periods(L, half_L);
 
     // scratch columns of the pair loop (see below): those summed first, the magnetic ones only with B (and the
-    // cleaning gradient only with Dedner's), then v_sig's (a maximum)
-    constexpr std::size_t c_dv = 0, c_du = 3, c_switch = 4, c_inside = 5, c_dB = 6, c_divB = 9, c_gB = 10, c_gp0 = 19,
-                          c_vsig = 22, columns = 23;
-    constexpr std::size_t summed = !Phys::magnetic ? c_dB : Phys::divb_kind == divb::Kind::dedner ? c_vsig : c_gp0;
+    // cleaning gradient only with Dedner's), then the two factors of the field gradient's outer product
+    // (simd::column_products), then v_sig's (a maximum)
+    constexpr std::size_t c_dv = 0, c_du = 3, c_switch = 4, c_inside = 5, c_dB = 6, c_gp0 = 9, c_wB = 12, c_rhat = 15,
+                          c_vsig = 18, columns = 19;
+    constexpr std::size_t summed = !Phys::magnetic ? c_dB : Phys::divb_kind == divb::Kind::dedner ? c_wB : c_gp0;
     // every particle's neighbour record, in the calling thread's step scratch
     using Rec = detail::NeighbourRecord<Phys>;
     const std::size_t record_end = static_cast<std::size_t>(n) * Rec::stride;
@@ -312,15 +313,12 @@ ForceStats compute_forces(const Phys& phys, const Box<Dim, Real>& box, ParticleD
                     if constexpr (Dim > 1) col[c_gp0 + 1][j] = g[std::min(1, Dim - 1)];
                     if constexpr (Dim > 2) col[c_gp0 + 2][j] = g[std::min(2, Dim - 1)];
                 }
+                // the field gradient sum_b m_b F_a (B_a - B_b) rhat^T (and div B, its trace) as the products of two
+                // factor columns, m_b F_a (B_a - B_b) and rhat, summed after the loop: 6 columns instead of 10
                 const Vec<VDim, Real> B_ab = q.B_a - q.B_b;
-                col[c_divB][j] = q.m_b * (B_ab.template head<Dim>().dot(q.rhat)) * q.Fa;
-                const Real wB = q.m_b * q.Fa;  // the outer product m_b F_a B_ab rhat^T, element by element
-                const Real rh[3] = {q.rhat[0], Dim > 1 ? q.rhat[std::min(1, Dim - 1)] : Real(0),
-                                    Dim > 2 ? q.rhat[std::min(2, Dim - 1)] : Real(0)};
-                const Real Bd[3] = {B_ab[0], VDim > 1 ? B_ab[std::min(1, VDim - 1)] : Real(0),
-                                    VDim > 2 ? B_ab[std::min(2, VDim - 1)] : Real(0)};
-                for (int i = 0; i < VDim; ++i)
-                    for (int k = 0; k < Dim; ++k) col[c_gB + static_cast<std::size_t>(3 * i + k)][j] = wB * Bd[i] * rh[k];
+                const Real wB = q.m_b * q.Fa;
+                for (int i = 0; i < VDim; ++i) col[c_wB + static_cast<std::size_t>(i)][j] = wB * B_ab[i];
+                for (int k = 0; k < Dim; ++k) col[c_rhat + static_cast<std::size_t>(k)][j] = q.rhat[k];
             } else {
                 q.cf_a = q.cs_a;
                 q.cf_b = q.cs_b;
@@ -352,11 +350,13 @@ ForceStats compute_forces(const Phys& phys, const Box<Dim, Real>& box, ParticleD
         rates.switch_sum = sum(c_switch);
         if constexpr (Phys::magnetic) {
             for (int k = 0; k < VDim; ++k) rates.dBevol[k] = sum(c_dB + static_cast<std::size_t>(k));
-            divB_sum = sum(c_divB);
             if constexpr (clean == divb::Kind::dedner)
                 for (int k = 0; k < Dim; ++k) gradpsi_sum[k] = sum(c_gp0 + static_cast<std::size_t>(k));
+            Real gradB_total[VDim * Dim];  // (i, k) at i Dim + k
+            simd::column_products(col + c_wB, VDim, col + c_rhat, Dim, count, gradB_total);
             for (int i = 0; i < VDim; ++i)
-                for (int k = 0; k < Dim; ++k) gradB_sum(i, k) = sum(c_gB + static_cast<std::size_t>(3 * i + k));
+                for (int k = 0; k < Dim; ++k) gradB_sum(i, k) = gradB_total[i * Dim + k];
+            divB_sum = gradB_sum.trace();  // sum_b m_b F_a (B_a - B_b).rhat
         }
         ps.a.row(a) = rates.dv.transpose().array();
         ps.du[a] = evolve_u ? rates.du : Real(0);
