@@ -318,8 +318,6 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
     {
         // per OS thread, kept between calls (no allocation in a steady state)
         thread_local detail::Candidates<Dim, Real> shared, group, own, near;
-        neighbours::CsrAssembler::Buffer* out = lists ? &assemble.thread_buffer() : nullptr;
-        neighbours::CsrAssembler::Tags* tags = lists ? &assemble.thread_tags() : nullptr;
         struct Bounds {
             Vec<Dim, Real> lo, hi;
             Real radius;  // of the candidates: 1.1 R h_max (at most half the periodic box)
@@ -378,18 +376,13 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
                     simd::mask_less(near.r2.data(), R * h * R * h, nc, near.mask.data());
                     if (!lists) return static_cast<index_t>(simd::mask_count(near.mask.data(), nc)) - 1;  // (self: r = 0)
                     simd::mask_clear_equal(near.index.data(), a, nc, near.mask.data());  // the particle itself (r = 0)
-                    const std::size_t begin = out->size();
-                    out->resize(begin + nc + simd::compress_slack);  // capacity is kept between calls
-                    neighbours::list_index_t* o = out->data() + begin;
+                    const neighbours::CsrAssembler::Room room = assemble.room(nc + simd::compress_slack);
                     Real* r2_kept = near.r2_kept.data();
                     const std::size_t kept = simd::compress_columns(near.index.data(), std::array<const Real*, 1>{near.r2.data()},
-                                                                    nc, near.mask.data(), o, std::array<Real*, 1>{r2_kept});
-                    out->resize(begin + kept);
+                                                                    nc, near.mask.data(), room.index, std::array<Real*, 1>{r2_kept});
                     // tags for neighbours::extra_pairs: q8 = floor(256 r^2/(R h)^2) < 256
-                    tags->resize(begin + kept);
-                    std::uint8_t* tg = tags->data() + begin;
-                    simd::truncate_to_bytes(r2_kept, Real(256) / (R * h * R * h), kept, tg);
-                    assemble.record(a, begin, kept);
+                    simd::truncate_to_bytes(r2_kept, Real(256) / (R * h * R * h), kept, room.tags);
+                    assemble.record(a, kept);
                     return static_cast<index_t>(kept);
                 };
                 if (ps.is_fixed(a) && !solve_fixed) {  // frozen: h, rho and Omega as solved at set-up
@@ -502,7 +495,7 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
                     const std::string msg = detail::h_failure_message(a, xa, it, R * h > half_box, src->size(), m_a, history);
 #pragma omp critical(spmhd_density_error)
                     if (a < first_fail) { first_fail = a; fail_message = msg; }
-                    if (lists) assemble.record(a, out->size(), 0);
+                    if (lists) assemble.record(a, 0);
                     continue;
                 }
                 // h = the converged root (h-rho consistent: rho = rho_h(h)); Omega and grad v from the last pass, at

@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <memory>
 #include <cstdint>
 #include <cstddef>
 #include <stdexcept>
@@ -88,76 +89,96 @@ inline void detail_check_list_size(index_t n) {
 }
 
 /// Assembles a CsrList from per-particle neighbour sets that the threads of one parallel loop produce in any
-/// order: each thread appends to its own buffer and records where particle a's set lies; finish() copies the
-/// sets in particle order, so the list does not depend on the number of threads or the schedule.
+/// order: each thread writes its particles' sets one after another into blocks of a shared pool (room(), then
+/// record()) and records where particle a's set lies; the list can be read in place (begin(a), count(a)) or copied in
+/// particle order (finish()), and does not depend on the number of threads or the schedule.  The pool's blocks (of
+/// block_entries entries, or one particle's set where that is longer) are kept from one call to the next, so a steady
+/// state allocates nothing; memory is the list's plus at most a partly filled block per thread, however unevenly the
+/// threads share the work (with one growing buffer per thread, each took up to twice its largest share, and its
+/// reallocations in a step held the old and the new buffer at once).
 class CsrAssembler {
 public:
-    /// Prepare for n particles and up to omp_get_max_threads() threads (call outside the parallel region).  The
-    /// buffers keep their capacity from one call to the next, so a steady state allocates nothing.
-    void reset(index_t n) {
+    /// Entries per block: 16 Ki (80 KB with the tags), some 270 particles' sets in 3D.
+    static constexpr std::size_t block_entries = std::size_t(1) << 14;
+
+    /// Prepare for n particles and up to omp_get_max_threads() threads (call outside the parallel region), every
+    /// block free again.  `tagged`: the sets will be written with their tags (tags()).
+    void reset(index_t n, bool tagged = true) {
         detail_check_list_size(n);
         int threads = 1;
 #ifdef _OPENMP
         threads = omp_get_max_threads();
 #endif
-        if (buffers_.size() < static_cast<std::size_t>(threads)) buffers_.resize(static_cast<std::size_t>(threads));
-        if (tags_.size() < static_cast<std::size_t>(threads)) tags_.resize(static_cast<std::size_t>(threads));
-        for (auto& b : buffers_) b.value.clear();
-        for (auto& t : tags_) t.value.clear();
+        if (cursor_.size() < static_cast<std::size_t>(threads)) cursor_.resize(static_cast<std::size_t>(threads));
+        for (auto& c : cursor_) c.value = Cursor{};
+        next_block_ = 0;
+        tagged_ = tagged;
         where_.resize(static_cast<std::size_t>(n));  // every particle records its slot once, so no clearing
     }
-    /// One thread's buffer: resize() leaves new entries unwritten.
-    using Buffer = uninitialised_vector<list_index_t>;
-    /// The calling thread's buffer (inside the parallel region).
-    Buffer& thread_buffer() { return buffers_[static_cast<std::size_t>(thread())].value; }
-    /// Optional per-pair tags beside the indices (the same positions in the calling thread's tag buffer): the density
-    /// pass writes q8 = floor(256 r_ab^2 / (R h_a)^2), which lets extra_pairs skip the pairs that are surely inside
-    /// the neighbour's kernel.
-    using Tags = uninitialised_vector<std::uint8_t>;
-    Tags& thread_tags() { return tags_[static_cast<std::size_t>(thread())].value; }
-    /// True when every pair has its tag.
-    bool tagged() const noexcept {
-        bool any = false;
-        for (std::size_t t = 0; t < buffers_.size(); ++t) {
-            if (t >= tags_.size() || tags_[t].value.size() != buffers_[t].value.size()) return false;
-            any = any || !buffers_[t].value.empty();
+    /// Where the calling thread writes its next particle's set: room for `most` entries and their tags.
+    struct Room {
+        list_index_t* index;
+        std::uint8_t* tags;
+    };
+    /// Room for up to `most` entries (and their tags) for the calling thread's next particle, contiguous, in its
+    /// current block or, where that has less room left, in a new one (inside the parallel region).
+    Room room(std::size_t most) {
+        Cursor& c = cursor_[static_cast<std::size_t>(thread())].value;
+        if (c.block == nullptr || c.block->size() - c.used < most) {
+#pragma omp critical(spmhd_csr_assembler_blocks)
+            {  // (the blocks live on the heap: a block's address holds while the vector of them grows)
+                if (next_block_ == blocks_.size()) blocks_.push_back(std::make_unique<Block>());
+                c.block = blocks_[next_block_++].get();
+            }
+            c.block->reserve(std::max(most, block_entries));
+            c.used = 0;
         }
-        return any;
+        return {c.block->index.data() + c.used, c.block->tags.data() + c.used};
     }
+    /// Particle a's set is the first `count` entries of the calling thread's last room() (count 0: none needed).
+    void record(index_t a, std::size_t count) {
+        Cursor& c = cursor_[static_cast<std::size_t>(thread())].value;
+        if (count == 0) {
+            where_[static_cast<std::size_t>(a)] = Slot{};
+            return;
+        }
+        where_[static_cast<std::size_t>(a)] =
+            Slot{c.block, static_cast<std::uint32_t>(count), static_cast<std::uint32_t>(c.used)};
+        c.used += count;
+        c.pairs += count;
+    }
+    /// True when every set was written with its tags (reset(n, true)) and there is at least one pair.
+    bool tagged() const noexcept { return tagged_ && pairs() > 0; }
+    /// The tags of a's set, q8 = floor(256 r_ab^2 / (R h_a)^2) as the density pass writes them, which lets
+    /// extra_pairs skip the pairs that are surely inside the neighbour's kernel.
     const std::uint8_t* tags(index_t a) const noexcept {
         const Slot& s = where_[static_cast<std::size_t>(a)];
-        return tags_[static_cast<std::size_t>(s.thread)].value.data() + s.first;
-    }
-    /// Particle a's neighbours are thread_buffer()[first, first + count) of the calling thread.
-    void record(index_t a, std::size_t first, std::size_t count) {
-        where_[static_cast<std::size_t>(a)] = Slot{static_cast<std::uint32_t>(thread()), static_cast<std::uint32_t>(count), first};
+        return s.count == 0 ? nullptr : s.block->tags.data() + s.first;
     }
     /// Read as a list (what finish() would copy): the neighbours of a are [begin(a), end(a)).
     index_t particles() const noexcept { return static_cast<index_t>(where_.size()); }
     std::size_t count(index_t a) const noexcept { return where_[static_cast<std::size_t>(a)].count; }
     const list_index_t* begin(index_t a) const noexcept {
         const Slot& s = where_[static_cast<std::size_t>(a)];
-        return buffers_[static_cast<std::size_t>(s.thread)].value.data() + s.first;
+        return s.count == 0 ? nullptr : s.block->index.data() + s.first;
     }
     const list_index_t* end(index_t a) const noexcept { return begin(a) + count(a); }
     std::size_t pairs() const noexcept {
         std::size_t p = 0;
-        for (const auto& b : buffers_) p += b.value.size();
+        for (const auto& c : cursor_) p += c.value.pairs;
         return p;
     }
 
     /// The list, written into `list` (its storage reused).
     void finish(CsrList& list) const {
         const std::size_t n = where_.size();
-        list.offset.resize(n + 1);
-        list.offset[0] = 0;
+        list.offset.assign(n + 1, 0);
         for (std::size_t a = 0; a < n; ++a) list.offset[a + 1] = list.offset[a] + where_[a].count;
         list.index.resize(list.offset.back());
 #pragma omp parallel for schedule(static)
         for (std::size_t a = 0; a < n; ++a) {
-            const Slot& s = where_[a];
-            const auto src = buffers_[static_cast<std::size_t>(s.thread)].value.begin() + static_cast<std::ptrdiff_t>(s.first);
-            std::copy(src, src + static_cast<std::ptrdiff_t>(s.count), list.index.begin() + static_cast<std::ptrdiff_t>(list.offset[a]));
+            const list_index_t* src = begin(static_cast<index_t>(a));
+            std::copy(src, src + where_[a].count, list.index.begin() + static_cast<std::ptrdiff_t>(list.offset[a]));
         }
     }
     CsrList finish() const {
@@ -167,7 +188,19 @@ public:
     }
 
 private:
-    struct Slot { std::uint32_t thread = 0, count = 0; std::size_t first = 0; };
+    struct Block {
+        uninitialised_vector<list_index_t> index;
+        uninitialised_vector<std::uint8_t> tags;
+        std::size_t size() const noexcept { return index.size(); }
+        void reserve(std::size_t n) {
+            if (index.size() < n) index.resize(n), tags.resize(n);
+        }
+    };
+    struct Cursor {
+        Block* block = nullptr;  // the block being filled
+        std::size_t used = 0, pairs = 0;
+    };
+    struct Slot { const Block* block = nullptr; std::uint32_t count = 0, first = 0; };
     static int thread() noexcept {
 #ifdef _OPENMP
         return omp_get_thread_num();
@@ -175,10 +208,12 @@ private:
         return 0;
 #endif
     }
-    // each thread resizes its own buffers once or twice a particle: on separate cache lines, not sharing one
-    std::vector<CacheLinePadded<Buffer>> buffers_;
-    std::vector<CacheLinePadded<Tags>> tags_;
+    std::vector<std::unique_ptr<Block>> blocks_;
+    std::size_t next_block_ = 0;
+    // each thread's cursor moves once a particle: on a cache line of its own, not sharing one
+    std::vector<CacheLinePadded<Cursor>> cursor_;
     std::vector<Slot> where_;
+    bool tagged_ = false;
 };
 
 namespace detail {

@@ -6,8 +6,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <random>
 #include <set>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 namespace {
 
@@ -105,4 +109,50 @@ TEST_CASE("a kernel wider than half a periodic box is refused", "[neighbours]") 
     grid.build(c.box, c.x, 0.6);
     CHECK_THROWS_WITH(spmhd::neighbours::build(grid, c.box, c.x, c.h, 2.0, spmhd::neighbours::symmetric),
                       Catch::Contains("exceeds half the periodic box"));
+}
+
+TEST_CASE("CsrAssembler keeps the sets the threads write, whatever their sizes and schedule", "[neighbours]") {
+    // sets of 0 to 200 entries, one longer than a block, written by 1 and by up to 4 threads (no more than reset()
+    // prepares for) with a dynamic schedule (so that the threads' shares and block boundaries differ), again and
+    // again with the same assembler (blocks reused): every set, its tags, the pair count and the copied list are as
+    // written
+    using spmhd::neighbours::CsrAssembler;
+    using spmhd::neighbours::list_index_t;
+    const spmhd::index_t n = 3000;
+    const std::size_t long_set = CsrAssembler::block_entries + 5;
+    auto size_of = [&](spmhd::index_t a) -> std::size_t { return a == 1234 ? long_set : std::size_t(a * 37 % 201); };
+    auto entry = [&](spmhd::index_t a, std::size_t j) { return list_index_t((std::size_t(a) * 7 + j) % std::size_t(n)); };
+    std::size_t total = 0;
+    for (spmhd::index_t a = 0; a < n; ++a) total += size_of(a);
+    CsrAssembler assembler;
+    int most_threads = 1;
+#ifdef _OPENMP
+    most_threads = std::min(4, omp_get_max_threads());
+#endif
+    for (int threads : {1, most_threads, 1, most_threads}) {
+        assembler.reset(n);
+#pragma omp parallel for schedule(dynamic, 7) num_threads(threads)
+        for (spmhd::index_t a = 0; a < n; ++a) {
+            const std::size_t count = size_of(a);
+            const CsrAssembler::Room room = assembler.room(count + 8);
+            for (std::size_t j = 0; j < count + 8; ++j)  // (room for 8 more, as a compaction's slack writes)
+                room.index[j] = j < count ? entry(a, j) : list_index_t(0), room.tags[j] = std::uint8_t(j % 256);
+            assembler.record(a, count);
+        }
+        REQUIRE(assembler.pairs() == total);
+        REQUIRE(assembler.tagged());
+        bool same = true;
+        for (spmhd::index_t a = 0; a < n; ++a) {
+            same = same && assembler.count(a) == size_of(a);
+            for (std::size_t j = 0; j < size_of(a); ++j)
+                same = same && assembler.begin(a)[j] == entry(a, j) && assembler.tags(a)[j] == std::uint8_t(j % 256);
+        }
+        CHECK(same);
+        const spmhd::neighbours::CsrList list = assembler.finish();
+        REQUIRE(list.pairs() == total);
+        bool copied = true;
+        for (spmhd::index_t a = 0; a < n; ++a)
+            copied = copied && std::equal(list.begin(a), list.end(a), assembler.begin(a), assembler.end(a));
+        CHECK(copied);
+    }
 }
