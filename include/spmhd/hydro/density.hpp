@@ -56,16 +56,22 @@ std::string h_failure_message(index_t a, const Vec<Dim, Real>& xa, int iteration
 /// The candidate neighbours of a group of particles (one tree group, or one particle), copied once into contiguous
 /// arrays so that every kernel sum over them is one unit-stride vectorised loop: every particle within `radius` of
 /// the group's bounding box [lo, hi], with its position, mass and velocity.  In a periodic direction (`image`) each
-/// pair takes the minimum image.  Also per-candidate scratch for one member at a time.
+/// pair takes the minimum image.  A member's near list (role near: keep_within) holds instead of the positions their
+/// separations from the member and the scratch of its kernel passes; only the columns of its role are allocated.
 template <int Dim, class Real>
 struct Candidates {
+    /// A source of candidates (a cluster's, a group's or a particle's own: positions), or a member's near list.
+    enum class Role { source, near };
+    explicit Candidates(Role r = Role::source) noexcept : role(r) {}
+    Role role;
     // (each column starts on a cache line: the kernel sums' vector loads from element 0 then never straddle two)
     line_aligned_vector<index_t> index;
-    std::array<line_aligned_vector<Real>, Dim> x, v;
+    std::array<line_aligned_vector<Real>, Dim> x, v;  ///< (x: sources only)
     line_aligned_vector<Real> m;
-    line_aligned_vector<Real> r2;                  ///< a member's near list: |r_ab|^2 to the member a (keep_within)
-    std::array<line_aligned_vector<Real>, Dim> d;  ///< a member's near list: r_ab (keep_within)
-    line_aligned_vector<Real> w;                   ///< scratch: m_b F_ab / r (kernel sums) for the current member
+    // near lists only:
+    line_aligned_vector<Real> r2;                  ///< |r_ab|^2 to the member a (keep_within)
+    std::array<line_aligned_vector<Real>, Dim> d;  ///< r_ab (keep_within)
+    line_aligned_vector<Real> w;                   ///< scratch: m_b F_ab / r (kernel sums) for the member
     line_aligned_vector<std::uint8_t> mask;        ///< scratch: one bit per candidate (simd::compress_columns)
     line_aligned_vector<Real> r2_kept;  ///< scratch: the squared distances of a member's gather list (emit)
     std::vector<std::pair<std::size_t, std::size_t>> runs;  ///< scratch of collect_candidates: slot ranges
@@ -108,13 +114,16 @@ private:
     void resize_columns(std::size_t n) {
         index.resize(n);
         m.resize(n);
+        for (std::size_t k = 0; k < static_cast<std::size_t>(Dim); ++k) v[k].resize(n);
+        if (role == Role::source) {
+            for (std::size_t k = 0; k < static_cast<std::size_t>(Dim); ++k) x[k].resize(n);
+            return;
+        }
         r2.resize(n);
         w.resize(n);
         r2_kept.resize(n);
         mask.resize(simd::mask_bytes(n));
-        for (std::size_t k = 0; k < static_cast<std::size_t>(Dim); ++k) {
-            x[k].resize(n); v[k].resize(n); d[k].resize(n);
-        }
+        for (std::size_t k = 0; k < static_cast<std::size_t>(Dim); ++k) d[k].resize(n);
     }
 };
 
@@ -317,7 +326,8 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
 #pragma omp parallel reduction(max : max_it) reduction(+ : tot_it, nsum, split)
     {
         // per OS thread, kept between calls (no allocation in a steady state)
-        thread_local detail::Candidates<Dim, Real> shared, group, own, near;
+        thread_local detail::Candidates<Dim, Real> shared, group, own,
+            near(detail::Candidates<Dim, Real>::Role::near);
         struct Bounds {
             Vec<Dim, Real> lo, hi;
             Real radius;  // of the candidates: 1.1 R h_max (at most half the periodic box)
