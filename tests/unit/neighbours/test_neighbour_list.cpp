@@ -114,22 +114,27 @@ TEST_CASE("a kernel wider than half a periodic box is refused", "[neighbours]") 
 TEST_CASE("CsrAssembler keeps the sets the threads write, whatever their sizes and schedule", "[neighbours]") {
     // sets of 0 to 200 entries, one longer than a block, written by 1 and by up to 4 threads (no more than reset()
     // prepares for) with a dynamic schedule (so that the threads' shares and block boundaries differ), again and
-    // again with the same assembler (blocks reused): every set, its tags, the pair count and the copied list are as
-    // written
+    // again with the same assembler (blocks reused; between two passes, sets of at most 2 entries, after which
+    // reset() gives blocks back): every set, its tags, the pair count and the copied list are as written
     using spmhd::neighbours::CsrAssembler;
     using spmhd::neighbours::list_index_t;
     const spmhd::index_t n = 3000;
     const std::size_t long_set = CsrAssembler::block_entries + 5;
-    auto size_of = [&](spmhd::index_t a) -> std::size_t { return a == 1234 ? long_set : std::size_t(a * 37 % 201); };
+    bool small = false;
+    auto size_of = [&](spmhd::index_t a) -> std::size_t {
+        return small ? std::size_t(a % 3) : a == 1234 ? long_set : std::size_t(a * 37 % 201);
+    };
     auto entry = [&](spmhd::index_t a, std::size_t j) { return list_index_t((std::size_t(a) * 7 + j) % std::size_t(n)); };
-    std::size_t total = 0;
-    for (spmhd::index_t a = 0; a < n; ++a) total += size_of(a);
     CsrAssembler assembler;
     int most_threads = 1;
 #ifdef _OPENMP
     most_threads = std::min(4, omp_get_max_threads());
 #endif
-    for (int threads : {1, most_threads, 1, most_threads}) {
+    for (const int pass : {0, 1, 2, 3, 4, 5}) {
+        const int threads = pass % 2 == 0 ? 1 : most_threads;
+        small = pass == 3;
+        std::size_t total = 0;
+        for (spmhd::index_t a = 0; a < n; ++a) total += size_of(a);
         assembler.reset(n);
 #pragma omp parallel for schedule(dynamic, 7) num_threads(threads)
         for (spmhd::index_t a = 0; a < n; ++a) {
