@@ -6,8 +6,9 @@
 // reduction each), in the same order as the scalar definition, so both give the same bits.
 #pragma once
 
+#include "spmhd/core/squared_distance.hpp"
+
 #include <algorithm>
-#include <cmath>
 #include <cstddef>
 #include <type_traits>
 #if defined(__AVX512F__)
@@ -33,18 +34,8 @@ void column_sums_scalar(const Real* const* columns, std::size_t ncols, std::size
         out[k] = ((s[0] + s[1]) + (s[2] + s[3])) + ((s[4] + s[5]) + (s[6] + s[7]));
     }
 }
-/// s + u v, as one fused multiply-add where the target has one (as the vector path computes it), so that both paths
-/// give the same bits whatever the compiler's contraction setting.
-template <class Real>
-inline Real lane_multiply_add(Real u, Real v, Real s) noexcept {
-#if defined(__FMA__) || defined(__ARM_FEATURE_FMA)
-    return std::fma(u, v, s);
-#else
-    return s + u * v;
-#endif
-}
 /// The scalar definition of column_products: lane l of product (i, k) sums u[i][8 g + l] v[k][8 g + l] over whole
-/// groups g (lane_multiply_add), then the last group's lanes below n; the lanes are added as in column_sums_scalar.
+/// groups g (multiply_add), then the last group's lanes below n; the lanes are added as in column_sums_scalar.
 template <class Real>
 void column_products_scalar(const Real* const* u, std::size_t nu, const Real* const* v, std::size_t nv, std::size_t n,
                             Real* out) noexcept {
@@ -53,11 +44,11 @@ void column_products_scalar(const Real* const* u, std::size_t nu, const Real* co
         for (std::size_t k = 0; k < nv; ++k) {
             Real s[8] = {};
             for (std::size_t j = 0; j < full; j += 8)
-                for (std::size_t l = 0; l < 8; ++l) s[l] = lane_multiply_add(u[i][j + l], v[k][j + l], s[l]);
+                for (std::size_t l = 0; l < 8; ++l) s[l] = multiply_add(u[i][j + l], v[k][j + l], s[l]);
             if (full < n)  // (0 x 0 in the lanes past n, as the vector path's zero-masked loads give)
                 for (std::size_t l = 0; l < 8; ++l)
-                    s[l] = full + l < n ? lane_multiply_add(u[i][full + l], v[k][full + l], s[l])
-                                        : lane_multiply_add(Real(0), Real(0), s[l]);
+                    s[l] = full + l < n ? multiply_add(u[i][full + l], v[k][full + l], s[l])
+                                        : multiply_add(Real(0), Real(0), s[l]);
             out[i * nv + k] = ((s[0] + s[1]) + (s[2] + s[3])) + ((s[4] + s[5]) + (s[6] + s[7]));
         }
 }
