@@ -31,7 +31,8 @@ namespace spmhd {
 ///   compute_rates()  density, h and Omega, EOS, then the force loop, then the timestep;
 ///   kick(dt)         v += dt a, u += dt du        (free particles only);
 ///   drift(dt)        x += dt v, wrapped into periodic directions (boundary particles included), h predicted;
-///   end_step(dt)     switch updates, t += dt.
+///   end_step(dt)     switch updates, t += dt;
+///   kick_drift_predict, close_step: a kick-drift-kick leapfrog's kicks, drift and end_step in two passes.
 /// Boundary particles (`fixed`) keep their initial v, u and B; their h, rho and Omega are solved once at set-up with the
 /// same summation as their free neighbours and then frozen; they move rigidly with their velocity and act only as
 /// neighbours (e.g. the inflow ends of a shock tube).
@@ -305,16 +306,86 @@ public:
 #pragma omp parallel for schedule(static)
         for (index_t a = 0; a < n; ++a) {  // boundary particles too: they move rigidly with their fixed velocity
             for (int k = 0; k < dim; ++k) ps_.x(a, k) = box_.wrap(k, ps_.x(a, k) + dt * ps_.v(a, k));
-            // predict h for the next density pass from d ln h/dt = div v / d (continuity equation), integrated over
-            // the drift to second order with div v at the drift's midpoint, drifted_ + dt/2 after the last pass,
-            // from its rate between the last two passes; so that the h-rho iteration usually converges in one
-            // Newton step.  The factor is bounded; the pass finds the root whatever the guess.
-            if (!ps_.is_fixed(a)) {
-                const real_type divv_mid = ps_.divv[a] + (drifted_ + dt / 2) * ps_.ddivv_dt[a];
-                ps_.h[a] *= std::clamp(std::exp(dt * divv_mid / real_type(dim)), real_type(0.8), real_type(1.25));
-            }
+            if (!ps_.is_fixed(a)) ps_.h[a] *= predicted_h_factor(a, dt);
         }
         drifted_ += dt;
+    }
+
+    /// The first half of a kick-drift-kick step (time/leapfrog.hpp) in one pass over the particles, each array read
+    /// and written once: the arithmetic of kick(kick_dt), saving v, u, B/rho and psi, drift(drift_dt) and
+    /// kick(predict_dt) in turn, and the same bits,
+    ///   v^{1/2} = v + kick_dt a (no kick where kick_dt = 0), saved in `half` (and u, B/rho, psi likewise);
+    ///   x += drift_dt v^{1/2} (wrapped), h predicted as drift() does;  v* = v^{1/2} + predict_dt a (and u*, B*, psi*).
+    /// `half` has Eigen members v, u, Bevol and psi (the last two written in MHD only).
+    template <class Half>
+    void kick_drift_predict(real_type kick_dt, real_type drift_dt, real_type predict_dt, Half& half) {
+        detail::PhaseTimer timer(times_.update);
+        constexpr bool evolve_u = Phys::eos_type::evolves_energy;
+        constexpr bool evolve_B = Phys::magnetic && !Phys::euler_potentials;
+        const index_t n = ps_.size();
+        const bool open = kick_dt != 0;
+        half.v.resize(n, vdim);
+        half.u.resize(n);
+        if constexpr (Phys::magnetic) { half.Bevol.resize(n, vdim); half.psi.resize(n); }
+#pragma omp parallel for schedule(static)
+        for (index_t a = 0; a < n; ++a) {
+            const bool free = !ps_.is_fixed(a);
+            const bool kick = open && free;
+            for (int k = 0; k < vdim; ++k) {
+                const real_type v = kick ? ps_.v(a, k) + kick_dt * ps_.a(a, k) : ps_.v(a, k);
+                half.v(a, k) = v;
+                if (free) ps_.v(a, k) = v + predict_dt * ps_.a(a, k);
+                if (k < dim) ps_.x(a, k) = box_.wrap(k, ps_.x(a, k) + drift_dt * v);  // (v^{1/2})
+            }
+            {
+                const real_type u = kick && evolve_u ? ps_.u[a] + kick_dt * ps_.du[a] : ps_.u[a];
+                half.u[a] = u;
+                if (free && evolve_u) ps_.u[a] = u + predict_dt * ps_.du[a];
+            }
+            if constexpr (Phys::magnetic) {
+                for (int k = 0; k < vdim; ++k) {
+                    const real_type B = kick && evolve_B ? ps_.Bevol(a, k) + kick_dt * ps_.dBevol(a, k) : ps_.Bevol(a, k);
+                    half.Bevol(a, k) = B;
+                    if (free && evolve_B) ps_.Bevol(a, k) = B + predict_dt * ps_.dBevol(a, k);
+                }
+                const real_type psi = kick ? ps_.psi[a] + kick_dt * ps_.dpsi[a] : ps_.psi[a];
+                half.psi[a] = psi;
+                if (free) ps_.psi[a] = psi + predict_dt * ps_.dpsi[a];
+            }
+            if (free) ps_.h[a] *= predicted_h_factor(a, drift_dt);
+        }
+        drifted_ += drift_dt;
+    }
+
+    /// The end of a kick-drift-kick step in one pass over the particles: the closing kick from the saved half step
+    ///   v^{n+1} = v^{1/2} + close_dt a (and u, B/rho, psi; free particles), B = rho (B/rho), and the check of
+    /// end_step(dt), then its switch updates and t += dt (the same bits as the closing kick and end_step(dt)).
+    template <class Half>
+    void close_step(real_type close_dt, const Half& half, real_type dt) {
+        detail::PhaseTimer timer(times_.update);
+        constexpr bool evolve_u = Phys::eos_type::evolves_energy;
+        constexpr bool evolve_B = Phys::magnetic && !Phys::euler_potentials;
+        const index_t n = ps_.size();
+        index_t bad = n;  // the first bad particle, for any number of threads
+#pragma omp parallel for schedule(static) reduction(min : bad)
+        for (index_t a = 0; a < n; ++a) {
+            if (!ps_.is_fixed(a)) {
+                for (int k = 0; k < vdim; ++k) ps_.v(a, k) = half.v(a, k) + close_dt * ps_.a(a, k);
+                if constexpr (evolve_u) ps_.u[a] = half.u[a] + close_dt * ps_.du[a];
+                if constexpr (Phys::magnetic) {
+                    if constexpr (evolve_B)
+                        for (int k = 0; k < vdim; ++k) ps_.Bevol(a, k) = half.Bevol(a, k) + close_dt * ps_.dBevol(a, k);
+                    ps_.psi[a] = half.psi[a] + close_dt * ps_.dpsi[a];
+                }
+            }
+            if constexpr (evolve_B)  // corrected, not predicted, B/rho (as field_from_Bevol)
+                for (int k = 0; k < vdim; ++k) ps_.B(a, k) = ps_.rho[a] * ps_.Bevol(a, k);
+            if (bad_state(a)) bad = std::min(bad, a);
+        }
+        for_each_term([&](const auto& t) { if constexpr (requires { t.update(ps_, dt); }) t.update(ps_, dt); });
+        report_bad_state(bad);
+        t_ += dt;
+        ++steps_;
     }
 
     /// After a step: switch updates, a check of the evolved state, t += dt.
@@ -333,17 +404,33 @@ public:
         index_t bad = n;  // the first bad particle, for any number of threads
 #pragma omp parallel for schedule(static) reduction(min : bad)
         for (index_t a = 0; a < n; ++a)
-            if ((Phys::eos_type::evolves_energy && !(ps_.u[a] >= 0)) || !ps_.x.row(a).allFinite() ||
-                !ps_.v.row(a).allFinite() || !ps_.Bevol.row(a).allFinite() || !std::isfinite(ps_.psi[a]))
-                bad = std::min(bad, a);
-        if (bad == n) return;
+            if (bad_state(a)) bad = std::min(bad, a);
+        report_bad_state(bad);
+    }
+
+private:
+    /// The factor of h_a over a drift by dt: predicted for the next density pass from d ln h/dt = div v / d
+    /// (continuity equation), integrated over the drift to second order with div v at the drift's midpoint,
+    /// drifted_ + dt/2 after the last pass, from its rate between the last two passes; so that the h-rho iteration
+    /// usually converges in one Newton step.  The factor is bounded; the pass finds the root whatever the guess.
+    real_type predicted_h_factor(index_t a, real_type dt) const noexcept {
+        const real_type divv_mid = ps_.divv[a] + (drifted_ + dt / 2) * ps_.ddivv_dt[a];
+        return std::clamp(std::exp(dt * divv_mid / real_type(dim)), real_type(0.8), real_type(1.25));
+    }
+    /// A negative or NaN u (with an energy equation), or a non-finite x, v, B/rho or psi.
+    bool bad_state(index_t a) const noexcept {
+        return (Phys::eos_type::evolves_energy && !(ps_.u[a] >= 0)) || !ps_.x.row(a).allFinite() ||
+               !ps_.v.row(a).allFinite() || !ps_.Bevol.row(a).allFinite() || !std::isfinite(ps_.psi[a]);
+    }
+    /// Throws PhysicsError naming particle `bad` (none where bad == size()).
+    void report_bad_state(index_t bad) const {
+        if (bad == ps_.size()) return;
         if (Phys::eos_type::evolves_energy && !(ps_.u[bad] >= 0))
             throw PhysicsError(detail::cat("spmhd::System: particle ", bad, " has internal energy u = ", ps_.u[bad],
                                            " at t = ", t_, " (negative or NaN); reduce the timestep or add dissipation"));
         throw PhysicsError(detail::cat("spmhd::System: particle ", bad, " has a non-finite position, velocity or magnetic field at t = ", t_));
     }
 
-private:
     /// B = rho (B/rho), the physical field from the evolved variable.
     void field_from_Bevol() {
         const index_t n = ps_.size();

@@ -18,39 +18,29 @@ inline constexpr bool super_timestepped = [] {
     else return false;
 }();
 
-/// The second half of a kick-drift-kick step, after the opening half kick v^{1/2} = v^n + dt/2 a^n:
+/// A kick-drift-kick step after its opening: with the opening half kick v^{1/2} = v^n + open_dt a^n (open_dt = dt/2
+/// for Leapfrog; 0 where the caller has kicked already, as SuperTimestepLeapfrog),
 ///   save v^{1/2}, u^{1/2}, (B/rho)^{1/2}, psi^{1/2};  drift by `drift_dt`;
 ///   predict v* = v^{1/2} + dt/2 a^n (and u*, B*, psi*) for the velocity-dependent terms;  compute_rates();
 ///   close v^{n+1} = v^{1/2} + dt/2 a^{n+1} (and u, B/rho, psi);  end_step(dt).
+/// The kicks, the saving and the drift are one pass over the particles (System::kick_drift_predict), the closing
+/// kick and end_step another (System::close_step).
 class KickDriftKick {
 public:
     template <class Sys>
-    void finish(Sys& sys, typename Sys::real_type dt, typename Sys::real_type drift_dt) {
-        using P = typename Sys::physics_type;
-        auto& ps = sys.particles();
-        v_half_ = ps.v;
-        u_half_ = ps.u;
-        if constexpr (P::magnetic) { B_half_ = ps.Bevol; psi_half_ = ps.psi; }
-        sys.drift(drift_dt);
-        sys.kick(dt / 2);  // predicted v*, u* used by compute_rates
+    void finish(Sys& sys, typename Sys::real_type dt, typename Sys::real_type drift_dt,
+                typename Sys::real_type open_dt = 0) {
+        sys.kick_drift_predict(open_dt, drift_dt, dt / 2, half_);
         sys.compute_rates();
-        const auto n = ps.size();
-#pragma omp parallel for schedule(static)
-        for (decltype(ps.size()) a = 0; a < n; ++a) {
-            if (ps.is_fixed(a)) continue;
-            ps.v.row(a) = v_half_.row(a) + (dt / 2) * ps.a.row(a);
-            if constexpr (P::eos_type::evolves_energy) ps.u[a] = u_half_[a] + (dt / 2) * ps.du[a];
-            if constexpr (P::magnetic) {
-                if constexpr (!P::euler_potentials) ps.Bevol.row(a) = B_half_.row(a) + (dt / 2) * ps.dBevol.row(a);
-                ps.psi[a] = psi_half_[a] + (dt / 2) * ps.dpsi[a];
-            }
-        }
-        sys.end_step(dt);
+        sys.close_step(dt / 2, half_, dt);
     }
 
 private:
-    Eigen::Array<double, Eigen::Dynamic, Eigen::Dynamic> v_half_, B_half_;
-    Eigen::Array<double, Eigen::Dynamic, 1> u_half_, psi_half_;
+    struct HalfStep {  // v, u, B/rho and psi at the half step
+        Eigen::Array<double, Eigen::Dynamic, Eigen::Dynamic> v, Bevol;
+        Eigen::Array<double, Eigen::Dynamic, 1> u, psi;
+    };
+    HalfStep half_;
 };
 
 }  // namespace time::detail
@@ -69,8 +59,7 @@ public:
         static_assert(!time::detail::super_timestepped<typename Sys::physics_type>,
                       "spmhd::Leapfrog: this Physics has nonideal::SuperTimestepping, whose parabolic terms only "
                       "spmhd::SuperTimestepLeapfrog advances");
-        sys.kick(dt / 2);
-        kdk_.finish(sys, dt, dt);
+        kdk_.finish(sys, dt, dt, dt / 2);  // the opening half kick in the same pass as the drift
         ++force_evaluations_;
     }
 
