@@ -17,6 +17,7 @@
 #include <cstddef>
 #include <stdexcept>
 #include <string>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 #ifdef _OPENMP
@@ -100,6 +101,16 @@ class CsrAssembler {
 public:
     /// Entries per block: 16 Ki (80 KB with the tags), some 270 particles' sets in 3D.
     static constexpr std::size_t block_entries = std::size_t(1) << 14;
+
+    CsrAssembler() = default;
+    CsrAssembler(CsrAssembler&&) noexcept = default;  // (the blocks stay where they are: the sets' places hold)
+    CsrAssembler& operator=(CsrAssembler&&) noexcept = default;
+    /// A deep copy (so that a System can be copied): the blocks in use copied, the sets' places moved to the copies.
+    CsrAssembler(const CsrAssembler& other) { copy_from(other); }
+    CsrAssembler& operator=(const CsrAssembler& other) {
+        if (this != &other) copy_from(other);
+        return *this;
+    }
 
     /// Prepare for n particles and up to omp_get_max_threads() threads (call outside the parallel region), every
     /// block free again (the last list is then invalid); the blocks beyond twice what the last call used, plus one per
@@ -205,6 +216,23 @@ private:
         std::size_t used = 0, pairs = 0;
     };
     struct Slot { const Block* block = nullptr; std::uint32_t count = 0, first = 0; };
+    void copy_from(const CsrAssembler& other) {
+        std::unordered_map<const Block*, Block*> copy_of{{nullptr, nullptr}};
+        blocks_.clear();
+        for (std::size_t i = 0; i < other.next_block_; ++i) {
+            blocks_.push_back(std::make_unique<Block>(*other.blocks_[i]));
+            copy_of[other.blocks_[i].get()] = blocks_.back().get();
+        }
+        next_block_ = other.next_block_;
+        cursor_ = other.cursor_;
+        for (auto& c : cursor_) c.value.block = copy_of.at(c.value.block);  // (the blocks in use, as room() takes them)
+        where_ = other.where_;
+        for (auto& slot : where_) {  // a set from before the last reset(), in a block now free, is not part of the list
+            const auto it = copy_of.find(slot.block);
+            slot = it == copy_of.end() ? Slot{} : Slot{it->second, slot.count, slot.first};
+        }
+        tagged_ = other.tagged_;
+    }
     static int thread() noexcept {
 #ifdef _OPENMP
         return omp_get_thread_num();

@@ -161,3 +161,50 @@ TEST_CASE("CsrAssembler keeps the sets the threads write, whatever their sizes a
         CHECK(copied);
     }
 }
+
+TEST_CASE("a copy of a CsrAssembler holds its own sets", "[neighbours]") {
+    // the copy's sets are copies: writing other sets into the original (its blocks reused) leaves the copy's alone,
+    // and a copy assigned over another, and moves, keep every set and tag
+    using spmhd::neighbours::CsrAssembler;
+    using spmhd::neighbours::list_index_t;
+    const spmhd::index_t n = 2000;
+    auto write = [&](CsrAssembler& assembler, int salt) {
+        assembler.reset(n);
+        for (spmhd::index_t a = 0; a < n; ++a) {
+            const std::size_t count = std::size_t((a * 13 + salt) % 97);
+            const CsrAssembler::Room room = assembler.room(count);
+            for (std::size_t j = 0; j < count; ++j)
+                room.index[j] = list_index_t((a + j + std::size_t(salt)) % n), room.tags[j] = std::uint8_t(j + salt);
+            assembler.record(a, count);
+        }
+    };
+    auto holds = [&](const CsrAssembler& assembler, int salt) {
+        bool same = assembler.particles() == n;
+        for (spmhd::index_t a = 0; same && a < n; ++a) {
+            const std::size_t count = std::size_t((a * 13 + salt) % 97);
+            same = assembler.count(a) == count;
+            for (std::size_t j = 0; same && j < count; ++j)
+                same = assembler.begin(a)[j] == list_index_t((a + j + std::size_t(salt)) % n) &&
+                       assembler.tags(a)[j] == std::uint8_t(j + salt);
+        }
+        return same;
+    };
+    CsrAssembler original;
+    write(original, 1);
+    const CsrAssembler copy = original;
+    CsrAssembler assigned;
+    write(assigned, 5);
+    assigned = original;
+    write(original, 2);  // the original's blocks rewritten
+    CHECK(holds(original, 2));
+    CHECK(holds(copy, 1));
+    CHECK(holds(assigned, 1));
+    CHECK(copy.pairs() == assigned.pairs());
+    CsrAssembler moved = std::move(assigned);
+    CHECK(holds(moved, 1));
+    original.reset(n);  // a copy taken between reset() and the new sets has no sets from before
+    const CsrAssembler early = original;
+    bool empty = true;
+    for (spmhd::index_t a = 0; a < n; ++a) empty = empty && early.count(a) == 0;
+    CHECK(empty);
+}
