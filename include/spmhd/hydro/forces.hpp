@@ -132,9 +132,9 @@ ForceStats compute_forces(const Phys& phys, const Box<Dim, Real>& box, ParticleD
 
     // scratch columns of the pair loop (see below): those summed first, the magnetic ones only with B (and the
     // cleaning gradient only with Dedner's), then the two factors of the field gradient's outer product
-    // (simd::column_products), then v_sig's (a maximum)
+    // (simd::column_products), then v_sig's (a maximum; without B right after the first six: 7 columns, not 19)
     constexpr std::size_t c_dv = 0, c_du = 3, c_switch = 4, c_inside = 5, c_dB = 6, c_gp0 = 9, c_wB = 12, c_rhat = 15,
-                          c_vsig = 18, columns = 19;
+                          c_vsig = Phys::magnetic ? 18 : 6, columns = c_vsig + 1;
     constexpr std::size_t summed = !Phys::magnetic ? c_dB : Phys::divb_kind == divb::Kind::dedner ? c_wB : c_gp0;
     // every particle's neighbour record, in the calling thread's step scratch
     using Rec = detail::NeighbourRecord<Phys>;
