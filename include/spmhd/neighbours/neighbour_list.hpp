@@ -82,6 +82,22 @@ struct CsrList {
     ListParts parts(index_t a) const noexcept { return {begin(a), count(a), nullptr, 0}; }
 };
 
+/// `list` after the particles were permuted (particle j is the one `order[j]` was; inverse[order[j]] = j): particle
+/// j's neighbours are those order[j] had, each b renamed inverse[b], in the same order.
+inline CsrList relabel(const CsrList& list, const index_t* order, const list_index_t* inverse) {
+    const auto n = static_cast<std::size_t>(list.particles());
+    CsrList out;
+    out.offset.assign(n + 1, 0);
+    for (std::size_t j = 0; j < n; ++j) out.offset[j + 1] = out.offset[j] + list.count(order[j]);
+    out.index.resize(out.offset.back());
+    for (std::size_t j = 0; j < n; ++j) {
+        list_index_t* o = out.index.data() + out.offset[j];
+        for (const list_index_t* it = list.begin(order[j]); it != list.end(order[j]); ++it)
+            *o++ = inverse[*it];
+    }
+    return out;
+}
+
 /// Throws std::length_error when n particles do not fit list_index_t.
 inline void detail_check_list_size(index_t n) {
     if (n > index_t(std::numeric_limits<list_index_t>::max()))
@@ -184,6 +200,22 @@ public:
         return p;
     }
 
+    /// After the particles were permuted (particle j is the one `order[j]` was; inverse[order[j]] = j): the sets
+    /// renamed in place, particle j's set the one order[j] had, each entry b now inverse[b] (same order, same tags).
+    void relabel(const index_t* order, const list_index_t* inverse) {
+        const std::size_t n = where_.size();
+#pragma omp parallel for schedule(static)
+        for (std::size_t a = 0; a < n; ++a) {  // (each entry belongs to one particle's set)
+            const Slot& s = where_[a];
+            if (s.count == 0) continue;
+            list_index_t* e = s.block->index.data() + s.first;
+            for (std::uint32_t k = 0; k < s.count; ++k) e[k] = inverse[e[k]];
+        }
+        std::vector<Slot> renamed(n);
+        for (std::size_t j = 0; j < n; ++j) renamed[j] = where_[static_cast<std::size_t>(order[j])];
+        where_ = std::move(renamed);
+    }
+
     /// The list, written into `list` (its storage reused).
     void finish(CsrList& list) const {
         const std::size_t n = where_.size();
@@ -215,7 +247,7 @@ private:
         Block* block = nullptr;  // the block being filled
         std::size_t used = 0, pairs = 0;
     };
-    struct Slot { const Block* block = nullptr; std::uint32_t count = 0, first = 0; };
+    struct Slot { Block* block = nullptr; std::uint32_t count = 0, first = 0; };
     void copy_from(const CsrAssembler& other) {
         std::unordered_map<const Block*, Block*> copy_of{{nullptr, nullptr}};
         blocks_.clear();

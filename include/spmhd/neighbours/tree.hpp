@@ -124,6 +124,11 @@ public:
     /// Slot j holds particle index_of(j); order() is that permutation (particles along the Morton curve).
     index_t index_of(std::size_t j) const noexcept { return index_[j]; }
     const index_t* order() const noexcept { return index_.data(); }
+    /// After the particles were permuted by order() (particle j is the one slot j held, ParticleData::permute): slot j
+    /// holds particle j.  The next build then starts from that order as from the last one (nearly sorted).
+    void relabel_in_order() noexcept {
+        for (std::size_t j = 0; j < index_.size(); ++j) index_[j] = static_cast<index_t>(j);
+    }
     /// Coordinate k of the particles in slot order.
     const Real* sorted_x(int k) const noexcept { return sorted_x_[static_cast<std::size_t>(k)].data(); }
 

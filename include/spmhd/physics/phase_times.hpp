@@ -12,7 +12,7 @@ struct PhaseTimes {
     double neighbours = 0;  ///< cell grid and the symmetric neighbour list
     double density = 0;     ///< the h-rho iteration with grad-h terms and velocity gradients
     double force = 0;       ///< current density (non-ideal MHD) and the force loop
-    double update = 0;      ///< equation of state, B from B/rho, time step, kicks, drifts and switch updates
+    double update = 0;      ///< equation of state, B from B/rho, time step, kicks, drifts, switch updates, reordering
 
     double total() const noexcept { return neighbours + density + force + update; }
 };

@@ -24,6 +24,7 @@
 #include <tuple>
 #include <type_traits>
 #include <utility>
+#include <vector>
 
 namespace spmhd {
 
@@ -344,7 +345,8 @@ public:
             }
             if constexpr (Phys::magnetic) {
                 for (int k = 0; k < vdim; ++k) {
-                    const real_type B = kick && evolve_B ? ps_.Bevol(a, k) + kick_dt * ps_.dBevol(a, k) : ps_.Bevol(a, k);
+                    const real_type B =
+                        kick && evolve_B ? ps_.Bevol(a, k) + kick_dt * ps_.dBevol(a, k) : ps_.Bevol(a, k);
                     half.Bevol(a, k) = B;
                     if (free && evolve_B) ps_.Bevol(a, k) = B + predict_dt * ps_.dBevol(a, k);
                 }
@@ -374,7 +376,8 @@ public:
                 if constexpr (evolve_u) ps_.u[a] = half.u[a] + close_dt * ps_.du[a];
                 if constexpr (Phys::magnetic) {
                     if constexpr (evolve_B)
-                        for (int k = 0; k < vdim; ++k) ps_.Bevol(a, k) = half.Bevol(a, k) + close_dt * ps_.dBevol(a, k);
+                        for (int k = 0; k < vdim; ++k)
+                            ps_.Bevol(a, k) = half.Bevol(a, k) + close_dt * ps_.dBevol(a, k);
                     ps_.psi[a] = half.psi[a] + close_dt * ps_.dpsi[a];
                 }
             }
@@ -386,9 +389,10 @@ public:
         report_bad_state(bad);
         t_ += dt;
         ++steps_;
+        reorder_if_due();
     }
 
-    /// After a step: switch updates, a check of the evolved state, t += dt.
+    /// After a step: switch updates, a check of the evolved state, t += dt (and the reordering, when due).
     void end_step(real_type dt) {
         detail::PhaseTimer timer(times_.update);
         if constexpr (Phys::magnetic && !Phys::euler_potentials) field_from_Bevol();  // corrected, not predicted, B/rho
@@ -396,6 +400,45 @@ public:
         check_state();
         t_ += dt;
         ++steps_;
+        reorder_if_due();
+    }
+
+    /// Reorder the particles in memory every `steps` steps (0, the default: never), after the step's end
+    /// (close_step, end_step): reorder_particles().  As the flow moves particles away from the Morton order they had,
+    /// neighbours drift apart in memory and every pass over them slows (on the benchmark's flow at 64^3 the step took
+    /// some 15% longer after 20 steps); each reordering restores it.  Particle indices then change at those steps:
+    /// original_index() gives each particle's index at construction.
+    void set_reorder_interval(int steps) {
+        if (steps < 0)
+            throw std::invalid_argument(detail::cat("spmhd::System::set_reorder_interval: the interval ", steps,
+                                                    " is negative (0: never reorder)"));
+        reorder_every_ = steps;
+    }
+    int reorder_interval() const noexcept { return reorder_every_; }
+
+    /// Permute the particles into the Morton order of the last density pass's tree (ParticleData::permute: particle j
+    /// becomes the one in slot j), with the tree and both parts of the neighbour list renamed to match, so that the
+    /// next step goes on from exactly the state that was (the same neighbours, in the same order within the gather
+    /// list; only the few extra pairs are then summed in another order: round-off).  Between steps only (a stepper
+    /// holds no per-particle state then).
+    void reorder_particles() {
+        const auto n = static_cast<std::size_t>(ps_.size());
+        const index_t* order = tree_.order();  // (read until relabel_in_order, last)
+        std::vector<neighbours::list_index_t> inverse(n);  // (the lists' own index type: a few bytes per particle)
+        for (std::size_t j = 0; j < n; ++j)
+            inverse[static_cast<std::size_t>(order[j])] = static_cast<neighbours::list_index_t>(j);
+        ps_.permute(order);
+        std::vector<index_t> renamed(n);
+        for (std::size_t j = 0; j < n; ++j)
+            renamed[j] = original_.empty() ? order[j] : original_[static_cast<std::size_t>(order[j])];
+        original_ = std::move(renamed);
+        assembler_.relabel(order, inverse.data());
+        extra_ = neighbours::relabel(extra_, order, inverse.data());
+        tree_.relabel_in_order();
+    }
+    /// The index particle a had when the System was constructed (a, until the particles are first reordered).
+    index_t original_index(index_t a) const noexcept {
+        return original_.empty() ? a : original_[static_cast<std::size_t>(a)];
     }
 
     /// Throws PhysicsError naming the first particle with a negative or non-finite u, or non-finite x or v.
@@ -409,6 +452,9 @@ public:
     }
 
 private:
+    void reorder_if_due() {  // (timed with the step's end, in the update phase)
+        if (reorder_every_ > 0 && steps_ % reorder_every_ == 0) reorder_particles();
+    }
     /// The factor of h_a over a drift by dt: predicted for the next density pass from d ln h/dt = div v / d
     /// (continuity equation), integrated over the drift to second order with div v at the drift's midpoint,
     /// drifted_ + dt/2 after the last pass, from its rate between the last two passes; so that the h-rho iteration
@@ -593,6 +639,8 @@ private:
     real_type t_ = 0;
     real_type dt_ = 0;
     real_type dt_parabolic_ = std::numeric_limits<real_type>::infinity();
+    int reorder_every_ = 0;            ///< set_reorder_interval
+    std::vector<index_t> original_;    ///< original_index (empty until the first reordering)
     real_type drifted_ = 0;  ///< drift time since the last density pass (zero between steps, so not checkpointed)
     long steps_ = 0;
     index_t wrapped_ = 0;
