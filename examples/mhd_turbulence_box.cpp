@@ -58,6 +58,7 @@ void run(const cli::Parser& args) {
     }
     if (args.str("order") == "morton") spmhd::setup::sort_along_morton_curve(ps, box);  // neighbours close in memory
     spmhd::System<Physics> sys(phys, box, std::move(ps));
+    sys.set_reorder_interval(static_cast<int>(args.integer("reorder", 0, 1000000)));  // (final.csv: in that order)
     const std::string dir = cli::prepare_output(args.str("out"));
     sys.reset_phase_times();
     const auto wall0 = std::chrono::steady_clock::now();
@@ -89,6 +90,8 @@ int main(int argc, char** argv) {
         .option("jitter", "0.05", "random displacement of the lattice, in units of the spacing")
         .option("order", "morton", "memory order of the particles: along the tree's Morton curve, or lattice order",
                 {"morton", "lattice"})
+        .option("reorder", "5", "steps between reorderings of the particles along the Morton curve as the flow moves "
+                "them (0: never)")
         .option("out", "out/mhd_turbulence_box", "output directory (created if missing)");
     return cli::run_main(args, [&] {
         if (!args.parse(argc, argv)) return;

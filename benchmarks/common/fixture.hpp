@@ -59,6 +59,12 @@ using MhdPhys = spmhd::MHD<3, spmhd::kernel::CubicSpline, spmhd::eos::IdealGas,
 ///   hydro force loop 95; MHD force loop 230 (the count for the full SPMHD pair, which ours matches).
 inline constexpr double flops_density_pair = 60, flops_hydro_pair = 95, flops_mhd_pair = 230;
 
+/// Steps between reorderings of the particles along the Morton curve (System::set_reorder_interval) in the flows that
+/// bench_step and scripts/ab-step.sh evolve: each costs some 230 ns per particle at 64^3 (a sixth of a step); every
+/// 5 steps gave the shortest steps in scripts/ab-step.sh over 50 steps at 64^3 (3: 0.977, 5: 0.956, 10: 0.970,
+/// 20: 0.984 of the mean step without reordering).
+inline constexpr int reorder_interval = 5;
+
 enum class Layout { uniform, clustered };
 
 /// N = nx^3 particles of equal mass in the periodic unit box, u = 1, with a magnetised flow:
@@ -108,7 +114,11 @@ spmhd::System<Phys> make_system(int nx, Layout layout) {
         ps.B(a, 2) = 0.5 * B0 * std::cos(two_pi * y);
     }
     spmhd::setup::sort_along_morton_curve(ps, box);  // memory order along the Morton curve (neighbours close in memory)
-    return Sys(phys, box, std::move(ps));
+    Sys sys(phys, box, std::move(ps));
+    // the particles reordered along the Morton curve every reorder_interval steps, as a long run should be (the
+    // A/B tool, scripts/ab-step.sh, also builds trees from before System::set_reorder_interval)
+    if constexpr (requires { sys.set_reorder_interval(reorder_interval); }) sys.set_reorder_interval(reorder_interval);
+    return sys;
 }
 
 /// Bytes resident in this process now (from /proc/self/statm; 0 where that is unavailable), after returning the
