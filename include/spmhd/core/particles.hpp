@@ -4,6 +4,7 @@
 
 #include "spmhd/core/types.hpp"
 
+#include <algorithm>
 #include <cstdint>
 #include <type_traits>
 #include <utility>
@@ -118,14 +119,18 @@ struct ParticleData {
     }
 
     /// Reorder every field: particle j becomes the particle order[j] was (order: a permutation of 0 .. size()-1).
+    /// One component at a time through one scratch column, so that it needs 8 bytes per particle beside the fields.
     void permute(const index_t* order) {
         const index_t n = size();
+        Scalars scratch(n);
         auto move_rows = [&](auto& col) {
             if (col.rows() == 0) return;  // a released field (release_nonideal_fields) stays empty
-            using Col = std::remove_reference_t<decltype(col)>;
-            Col out(col.rows(), col.cols());
-            for (index_t j = 0; j < n; ++j) out.row(j) = col.row(order[j]);
-            col = std::move(out);
+            for (Eigen::Index k = 0; k < col.cols(); ++k) {
+                Real* c = col.col(k).data();
+#pragma omp parallel for schedule(static)
+                for (index_t j = 0; j < n; ++j) scratch[j] = c[order[j]];
+                std::copy(scratch.data(), scratch.data() + n, c);
+            }
         };
         move_rows(x); move_rows(v); move_rows(m); move_rows(h); move_rows(u); move_rows(alpha);
         move_rows(rho); move_rows(omega); move_rows(P); move_rows(cs); move_rows(divv); move_rows(shear2);

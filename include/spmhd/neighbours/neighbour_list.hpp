@@ -82,22 +82,6 @@ struct CsrList {
     ListParts parts(index_t a) const noexcept { return {begin(a), count(a), nullptr, 0}; }
 };
 
-/// `list` after the particles were permuted (particle j is the one `order[j]` was; inverse[order[j]] = j): particle
-/// j's neighbours are those order[j] had, each b renamed inverse[b], in the same order.
-inline CsrList relabel(const CsrList& list, const index_t* order, const list_index_t* inverse) {
-    const auto n = static_cast<std::size_t>(list.particles());
-    CsrList out;
-    out.offset.assign(n + 1, 0);
-    for (std::size_t j = 0; j < n; ++j) out.offset[j + 1] = out.offset[j] + list.count(order[j]);
-    out.index.resize(out.offset.back());
-    for (std::size_t j = 0; j < n; ++j) {
-        list_index_t* o = out.index.data() + out.offset[j];
-        for (const list_index_t* it = list.begin(order[j]); it != list.end(order[j]); ++it)
-            *o++ = inverse[*it];
-    }
-    return out;
-}
-
 /// Throws std::length_error when n particles do not fit list_index_t.
 inline void detail_check_list_size(index_t n) {
     if (n > index_t(std::numeric_limits<list_index_t>::max()))
@@ -211,9 +195,20 @@ public:
             list_index_t* e = s.block->index.data() + s.first;
             for (std::uint32_t k = 0; k < s.count; ++k) e[k] = inverse[e[k]];
         }
-        std::vector<Slot> renamed(n);
-        for (std::size_t j = 0; j < n; ++j) renamed[j] = where_[static_cast<std::size_t>(order[j])];
-        where_ = std::move(renamed);
+        // where_[j] = the old where_[order[j]], in place along the permutation's cycles (a bit per particle aside)
+        std::vector<bool> done(n, false);
+        for (std::size_t start = 0; start < n; ++start) {
+            if (done[start]) continue;
+            const Slot first = where_[start];
+            std::size_t j = start;
+            for (auto from = static_cast<std::size_t>(order[j]); from != start; from = static_cast<std::size_t>(order[j])) {
+                where_[j] = where_[from];
+                done[j] = true;
+                j = from;
+            }
+            where_[j] = first;
+            done[j] = true;
+        }
     }
 
     /// The list, written into `list` (its storage reused).

@@ -417,10 +417,10 @@ public:
     int reorder_interval() const noexcept { return reorder_every_; }
 
     /// Permute the particles into the Morton order of the last density pass's tree (ParticleData::permute: particle j
-    /// becomes the one in slot j), with the tree and both parts of the neighbour list renamed to match, so that the
-    /// next step goes on from exactly the state that was (the same neighbours, in the same order within the gather
-    /// list; only the few extra pairs are then summed in another order: round-off).  Between steps only (a stepper
-    /// holds no per-particle state then).
+    /// becomes the one in slot j), with the tree and the neighbour list renamed to match, so that the next step goes on
+    /// from exactly the state that was (the same neighbours, in the same order within the gather list; only the few
+    /// extra pairs, found again, are then summed in another order: round-off).  Between steps only (a stepper holds no
+    /// per-particle state then).
     void reorder_particles() {
         const auto n = static_cast<std::size_t>(ps_.size());
         const index_t* order = tree_.order();  // (read until relabel_in_order, last)
@@ -428,17 +428,22 @@ public:
         for (std::size_t j = 0; j < n; ++j)
             inverse[static_cast<std::size_t>(order[j])] = static_cast<neighbours::list_index_t>(j);
         ps_.permute(order);
-        std::vector<index_t> renamed(n);
+        std::vector<neighbours::list_index_t> renamed(n);  // (fits: the lists' own check)
         for (std::size_t j = 0; j < n; ++j)
-            renamed[j] = original_.empty() ? order[j] : original_[static_cast<std::size_t>(order[j])];
+            renamed[j] = static_cast<neighbours::list_index_t>(
+                original_.empty() ? order[j] : index_t(original_[static_cast<std::size_t>(order[j])]));
         original_ = std::move(renamed);
         assembler_.relabel(order, inverse.data());
-        extra_ = neighbours::relabel(extra_, order, inverse.data());
+        std::vector<neighbours::list_index_t>().swap(inverse);  // (given back before the extra pairs' pass)
+        // the extra pairs found again from the renamed gather list (the same pairs, now in increasing new index; in
+        // their storage, so no second copy of them is held)
+        neighbours::extra_pairs(assembler_, box_, ps_.x, ps_.h, real_type(Phys::kernel_type::support), extra_,
+                                list_workspace_);
         tree_.relabel_in_order();
     }
     /// The index particle a had when the System was constructed (a, until the particles are first reordered).
     index_t original_index(index_t a) const noexcept {
-        return original_.empty() ? a : original_[static_cast<std::size_t>(a)];
+        return original_.empty() ? a : index_t(original_[static_cast<std::size_t>(a)]);
     }
 
     /// Throws PhysicsError naming the first particle with a negative or non-finite u, or non-finite x or v.
@@ -640,7 +645,7 @@ private:
     real_type dt_ = 0;
     real_type dt_parabolic_ = std::numeric_limits<real_type>::infinity();
     int reorder_every_ = 0;            ///< set_reorder_interval
-    std::vector<index_t> original_;    ///< original_index (empty until the first reordering)
+    std::vector<neighbours::list_index_t> original_;  ///< original_index (empty until the first reordering)
     real_type drifted_ = 0;  ///< drift time since the last density pass (zero between steps, so not checkpointed)
     long steps_ = 0;
     index_t wrapped_ = 0;
