@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
 // bench_step: one whole kick-drift-kick leapfrog step of the largest stable size (grid, density, list, EOS,
 // forces, time step, switch updates, state check) of the default 3D SPMHD solver (bench::MhdPhys) and of the
-// hydro solver, uniform and at 1000:1 clustering.  The system evolves across iterations.  Also reports the time
-// split by phase (System::phase_times) and the resident memory per particle of the fixture (system, lists, grid,
-// stepper buffers: RSS growth from before the fixture was built, /proc/self/statm).
+// hydro solver, uniform and at 1000:1 clustering.  The system evolves across iterations, after relax_steps.
+// Also reports the time split by phase (System::phase_times) and the resident memory per particle of the fixture
+// (system, lists, grid, stepper buffers: RSS growth from before the fixture was built, /proc/self/statm).
 #include "common/fixture.hpp"
 
 namespace {
@@ -14,9 +14,16 @@ using bench::HydroPhys;
 using bench::Layout;
 using bench::MhdPhys;
 
+/// The steps are timed once the flow has disordered the lattice the particles start on, so that they measure what a
+/// long run's steps cost: relax_steps untimed steps first, once per fixture.  (At 64^3 the step costs some 20% more
+/// from step 15-20 on than in the first ten: more neighbours, irregular tree leaves, wider groups.  A step moves the
+/// particles the same fraction of their spacing at any resolution, dt being proportional to h.)
+inline constexpr long relax_steps = 20;
+
 template <class Phys>
 void BM_step(benchmark::State& state, Layout layout, double flops) {
     auto& f = bench::fixture<Phys>(static_cast<int>(state.range(0)), layout);
+    while (f.sys.steps() < relax_steps) f.stepper.step(f.sys);
     f.sys.reset_phase_times();
     const bool peak_known = bench::reset_peak_resident();  // the peak over the timed steps, not the set-up's
     long steps = 0;
