@@ -6,15 +6,16 @@
 // (hydro/forces.hpp, diagnostics/conservation.hpp), so the thread count cannot change a single bit.
 #include <catch2/catch.hpp>
 
+#include "support/same_bits.hpp"
+
 #include <spmhd/spmhd.hpp>
 
 #ifdef _OPENMP
 #include <omp.h>
 #endif
 
-#include <cstring>
-
 namespace {
+using spmhd::test::same_bits;
 namespace ni = spmhd::nonideal;
 using K = spmhd::kernel::CubicSpline;
 using E = spmhd::eos::IdealGas;
@@ -53,13 +54,6 @@ spmhd::System<Phys> run(int threads) {
     omp_set_num_threads(old);
 #endif
     return sys;
-}
-
-/// Bitwise equality of two arrays of doubles (NaN-safe, -0 != +0).
-template <class A>
-bool same_bits(const A& x, const A& y) {
-    return x.size() == y.size() &&  // (an empty array's data() may be null, which memcmp must not get)
-           (x.size() == 0 || std::memcmp(x.data(), y.data(), sizeof(double) * std::size_t(x.size())) == 0);
 }
 
 template <class Sys>

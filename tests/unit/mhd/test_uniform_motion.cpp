@@ -6,11 +6,12 @@
 // uniform lattice cancel to round-off.  (Uniform advection over 50 steps: test_mhd_conservation.cpp.)
 #include <catch2/catch.hpp>
 
+#include "support/same_bits.hpp"
+
 #include <spmhd/spmhd.hpp>
 
-#include <cstring>
-
 namespace {
+using spmhd::test::same_bits;
 using Phys = spmhd::MHD<2, spmhd::kernel::QuinticSpline, spmhd::eos::IdealGas,
                         spmhd::dissipation::Viscosity<spmhd::switches::CullenDehnen>, spmhd::dissipation::Conductivity,
                         spmhd::dissipation::Resistivity<spmhd::resistivity::TriccoPrice>,
@@ -32,12 +33,6 @@ spmhd::System<Phys> lattice(const spmhd::Vec<3>& v0) {
     // box [-0.4, 0.6)^2: the lattice starts at -0.5 + 0.6 dx, so its first rows are wrapped in at set-up
     return spmhd::System<Phys>(phys, spmhd::Box<2>::fully_periodic(spmhd::Vec<2>::Constant(-0.4), spmhd::Vec<2>::Constant(0.6)),
                                ps);
-}
-
-template <class A>
-bool same_bits(const A& x, const A& y) {
-    return x.size() == y.size() &&  // (an empty array's data() may be null, which memcmp must not get)
-           (x.size() == 0 || std::memcmp(x.data(), y.data(), sizeof(double) * std::size_t(x.size())) == 0);
 }
 }  // namespace
 

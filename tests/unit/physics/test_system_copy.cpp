@@ -3,11 +3,12 @@
 // original and the copy, stepped in turn, evolve exactly as either would alone (e.g. a copy kept to retry a step).
 #include <catch2/catch.hpp>
 
+#include "support/same_bits.hpp"
+
 #include <spmhd/spmhd.hpp>
 
-#include <cstring>
-
 namespace {
+using spmhd::test::same_bits;
 using Mhd = spmhd::MHD<2, spmhd::kernel::CubicSpline, spmhd::eos::IdealGas,
                        spmhd::dissipation::Viscosity<spmhd::switches::CullenDehnen>, spmhd::dissipation::Conductivity,
                        spmhd::dissipation::Resistivity<spmhd::resistivity::TriccoPrice>,
@@ -17,12 +18,6 @@ spmhd::System<Mhd> vortex() {
     Mhd phys;
     phys.eos.gamma = 5.0 / 3.0;
     return spmhd::setup::orszag_tang(phys, 16);
-}
-
-template <class A>
-bool same_bits(const A& x, const A& y) {
-    return x.size() == y.size() &&
-           (x.size() == 0 || std::memcmp(x.data(), y.data(), sizeof(double) * std::size_t(x.size())) == 0);
 }
 
 template <class Sys>

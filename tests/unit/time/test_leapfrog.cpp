@@ -5,12 +5,14 @@
 // hydro with boundary particles (held fixed, drifting with their own velocity).
 #include <catch2/catch.hpp>
 
+#include "support/same_bits.hpp"
+
 #include <spmhd/spmhd.hpp>
 
 #include <algorithm>
-#include <cstring>
 
 namespace {
+using spmhd::test::same_bits;
 using K = spmhd::kernel::CubicSpline;
 using E = spmhd::eos::IdealGas;
 using Mhd = spmhd::MHD<2, K, E, spmhd::dissipation::Viscosity<spmhd::switches::CullenDehnen>,
@@ -44,12 +46,6 @@ void reference_step(Sys& sys) {
         }
     }
     sys.end_step(dt);
-}
-
-template <class A>
-bool same_bits(const A& x, const A& y) {
-    return x.size() == y.size() &&
-           (x.size() == 0 || std::memcmp(x.data(), y.data(), sizeof(double) * std::size_t(x.size())) == 0);
 }
 
 template <class Sys>
