@@ -285,8 +285,8 @@ void keep_within(const Box<Dim, Real>& box, const Candidates<Dim, Real>& from, c
 ///
 /// `grid` is the neighbours::Tree of the current positions; its groups (single leaves or runs of sibling leaves) are
 /// the groups here, and its clusters (subtrees of a few groups) the units of work of the threads.
-/// Work is done per group: the candidates of all the group's particles (within 1.1 R h_max of its
-/// bounding box) are collected once into contiguous arrays; each particle keeps those within 1.1 R h of itself (a
+/// Work is done per group: the candidates of all the group's particles (within 1.02 R h_max of its
+/// bounding box) are collected once into contiguous arrays; each particle keeps those within 1.02 R h of itself (a
 /// compaction, so that its passes do not depend on the group's shape) and iterates on its own over them, so a
 /// converged particle costs nothing more.  A cluster of several groups walks the tree once, for the candidates
 /// of its own bounding box, and each group takes its candidates from those (the same particles in the same order).
@@ -330,8 +330,13 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
             near(detail::Candidates<Dim, Real>::Role::near);
         struct Bounds {
             Vec<Dim, Real> lo, hi;
-            Real radius;  // of the candidates: 1.1 R h_max (at most half the periodic box)
+            Real radius;  // of the candidates: margin R h_max (at most half the periodic box)
         };
+        // The candidates reach margin R h: room for h to grow in the iteration without a new compaction (1.06 times
+        // the kernel's volume).  The h predicted by the drift converges in one pass (1.00 iterations per particle in a
+        // long run of the benchmark's flow), so a small margin is enough: 1.02 instead of 1.1 took the density phase
+        // from 743 to 716 ns per particle at 64^3 (mhd_turbulence_box, 1 thread, 39 steps), with as few compactions.
+        constexpr Real margin = Real(1.02);
         auto bounds = [&](std::size_t first, std::size_t last) {  // of the particles in slots [first, last)
             Bounds b{Vec<Dim, Real>::Constant(std::numeric_limits<Real>::max()),
                      Vec<Dim, Real>::Constant(std::numeric_limits<Real>::lowest()), Real(0)};
@@ -342,20 +347,17 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
                 b.hi = b.hi.cwiseMax(ps.pos(a));
                 hmax = std::max(hmax, ps.h[a]);
             }
-            b.radius = std::min(Real(1.1) * R * hmax, half_box);
+            b.radius = std::min(margin * R * hmax, half_box);
             return b;
         };
         // The most candidates per member that a shared query (a cluster's or a group's) may hold: 10-40 in a
         // uniform region; beyond it, beside a much denser region, the smaller queries find far fewer.
         constexpr std::size_t most_candidates_per_member = 128;
-        // A member's kernel passes run over its candidates within near_margin R h (a margin for h to grow in the
-        // iteration without a new compaction: 1.33 times the volume of the kernel)
-        constexpr Real near_margin = Real(1.1);
         auto process_group = [&](index_t g, bool share) {
             const std::size_t first = grid.group_begin(g), last = grid.group_end(g);
             if (first == last) return;
             const Bounds b = bounds(first, last);
-            // Beside a much denser region the group's box, widened by 1.1 R h_max, takes in a large part of that
+            // Beside a much denser region the group's box, widened by margin R h_max, takes in a large part of that
             // region (tens of thousands of candidates at 1000:1): where its leaves hold more than
             // most_candidates_per_member, each member collects its own (ensure below, within 1.25 R h_a).
             if (share) detail::filter_candidates(shared, box, b.lo, b.hi, b.radius, group);
@@ -368,8 +370,8 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
                 const Vec<Dim, Real> xa = ps.pos(a);
                 const Real m_a = ps.m[a];
                 // src: the candidates of a (the group's, or its own where they do not cover its kernel); near: those
-                // of src closer than near_margin R h to x_a, over which the kernel passes run (in a uniform region
-                // 77 of the group's 160-200 in 3D, whatever the group's shape)
+                // of src closer than margin R h to x_a, over which the kernel passes run (in a long run of the
+                // benchmark's flow 64 of the group's ~230 in 3D, whatever the group's shape)
                 detail::Candidates<Dim, Real>* src = &group;
                 near.radius = Real(-1);  // (covers nothing yet)
                 auto ensure = [&](Real reach) {  // near: every particle within reach of x_a, and those a little further
@@ -377,7 +379,7 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
                         detail::collect_candidates(grid, box, slots, xa, xa, std::min(Real(1.25) * reach, half_box), own);
                         src = &own;
                     }
-                    detail::keep_within(box, *src, xa, std::min(near_margin * reach, src->radius), near);
+                    detail::keep_within(box, *src, xa, std::min(margin * reach, src->radius), near);
                 };
                 // the gather list at h (r2 of the candidates computed at this h); returns its length (the
                 // neighbours within R h, self excluded), also when no list is recorded
