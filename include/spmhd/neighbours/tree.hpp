@@ -33,7 +33,14 @@ public:
     using Positions = Eigen::Array<Real, Eigen::Dynamic, Dim>;
     static constexpr int bits = Dim == 1 ? 60 : Dim == 2 ? 30 : 20;  ///< key bits per direction
 
-    void build(const Box<Dim, Real>& box, const Positions& x, std::size_t leaf_size = 16) {
+    /// The most particles in a leaf unless told: 12.  The density pass's groups (leaves, or runs of small sibling
+    /// leaves) are then ~8 particles, whose candidates (within 1.02 R h_max of the group's box) each member scans once
+    /// (hydro::compute_density).  Particles a flow has disordered fill a leaf's box less evenly than a lattice does:
+    /// after 40 steps of the benchmark's flow at 64^3, groups of 10.6 particles from leaves of up to 16 spanned 1.5 h
+    /// and gave each member 232 candidates; leaves of up to 12 give groups of 8.0 spanning 1.25 h and 185 candidates.
+    static constexpr std::size_t default_leaf_size = 12;
+
+    void build(const Box<Dim, Real>& box, const Positions& x, std::size_t leaf_size = default_leaf_size) {
         const index_t n = x.rows();
         leaf_size_ = std::max<std::size_t>(leaf_size, 1);
         for (int k = 0; k < Dim; ++k) {
@@ -366,7 +373,7 @@ private:
 
     std::array<bool, Dim> periodic_{};
     std::array<Real, Dim> origin_{}, scale_{}, length_{};
-    std::size_t leaf_size_ = 16;
+    std::size_t leaf_size_ = default_leaf_size;
     std::vector<std::uint64_t> keys_, key_tmp_;
     std::vector<index_t> index_, index_tmp_;
     bool ordered_ = false;           ///< index_ holds the order of the last build
