@@ -48,12 +48,14 @@ foreach(rel IN LISTS unit_sources)
     endif()
 endforeach()
 
-# The vector paths of the compaction, the gather-transpose and the column sums (core/compress.hpp, core/transpose.hpp,
-# core/column_sums.hpp; AVX-512) are compiled only for a machine that has them: these tests are built for the machine
-# they run on, so that there they check the vector path against the scalar definition.
+# The vector paths of the compaction, the gather-transpose, the column sums and extra_pairs' tag test
+# (core/compress.hpp, core/transpose.hpp, core/column_sums.hpp, neighbours/neighbour_list.hpp; AVX-512) are compiled
+# only for a machine that has them: these tests are built for the machine they run on, so that there they check the
+# vector path against the scalar definition.
 include(CheckCXXCompilerFlag)
 check_cxx_compiler_flag(-march=native SPMHD_HAVE_MARCH_NATIVE)
-foreach(native_test IN ITEMS test_core_compress test_core_transpose test_core_column_sums)
+foreach(native_test IN ITEMS test_core_compress test_core_transpose test_core_column_sums
+                            test_neighbours_neighbour_list)
     if(SPMHD_HAVE_MARCH_NATIVE AND TARGET ${native_test})
         target_compile_options(${native_test} PRIVATE -march=native)
     endif()

@@ -11,17 +11,23 @@
 #include "spmhd/neighbours/cell_grid.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <limits>
 #include <memory>
 #include <cstdint>
 #include <cstddef>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <unordered_map>
 #include <utility>
 #include <vector>
 #ifdef _OPENMP
 #include <omp.h>
+#endif
+#if defined(__AVX512F__) && defined(__AVX512VL__) && defined(__AVX512BW__)
+#include <immintrin.h>
+#define SPMHD_LIST_AVX512 1
 #endif
 
 namespace spmhd::neighbours {
@@ -398,6 +404,37 @@ inline CsrList merge(const CsrList& g, const CsrList& s) {
     return u;
 }
 
+namespace detail {
+/// Of `len` <= 8 neighbours b = nb[i] of a with tags q8[i] (CsrAssembler: floor(256 r^2/(R h_a)^2)), the bits i of
+/// those whose tag cannot show that a lies inside b's kernel: not (q8 + 1) bound < (R h_b)^2, with bound = (R h_a)^2
+/// (1 + 1e-9)/256 (extra_pairs).  Vectorised with a masked tail (8 h_b gathered at once).
+template <class Real>
+unsigned tag_undecided(const list_index_t* nb, const std::uint8_t* q8, std::size_t len, const Real* h, Real bound,
+                       Real R) noexcept {
+#if defined(SPMHD_LIST_AVX512)
+    if constexpr (std::is_same_v<Real, double>) {
+        const __mmask8 lanes = static_cast<__mmask8>(len >= 8 ? 0xFFu : (1u << len) - 1u);
+        // h_b by scalar loads (a vgatherdpd of 8 takes longer here); lanes past len read h[nb[0]]
+        auto at = [&](std::size_t i) { return h[nb[i < len ? i : 0]]; };
+        const __m512d hb = _mm512_set_pd(at(7), at(6), at(5), at(4), at(3), at(2), at(1), at(0));
+        // (the zero-masking form: GCC 12 warns of the plain one's undefined source)
+        const __m512d q = _mm512_maskz_cvtepi32_pd(0xFF, _mm256_cvtepu8_epi32(_mm_maskz_loadu_epi8(lanes, q8)));
+        const __m512d rhb = _mm512_mul_pd(_mm512_set1_pd(R), hb);
+        const __mmask8 inside = _mm512_mask_cmp_pd_mask(
+            lanes, _mm512_mul_pd(_mm512_add_pd(q, _mm512_set1_pd(1.0)), _mm512_set1_pd(bound)),
+            _mm512_mul_pd(rhb, rhb), _CMP_LT_OQ);
+        return unsigned(lanes) & ~unsigned(inside);
+    }
+#endif
+    unsigned bits = 0;
+    for (std::size_t i = 0; i < len; ++i) {
+        const Real hb = h[nb[i]];
+        bits |= ((Real(q8[i]) + Real(1)) * bound < R * hb * R * hb ? 0u : 1u) << i;
+    }
+    return bits;
+}
+}  // namespace detail
+
 /// The pairs that complete a gather list |r_ab| < R h_a built by the density pass to the symmetric list
 /// |r_ab| < R max(h_a, h_b): extra(a) = the particles c with a in gather(c) but c not in gather(a), in increasing c.
 /// b is in gather(a) iff r2_ab < R h_a R h_a with r2_ab = sum_k d_k^2 over the minimum-image components in order
@@ -457,13 +494,14 @@ void extra_pairs(const List& g, const Box<Dim, Real>& box, const Eigen::Array<Re
                 // (R h_b)^2, a is surely inside b's kernel and the exact test (positions gathered) is skipped
                 const std::uint8_t* q8 = tags_of(a);
                 const Real bound = R * hb_all[a] * R * hb_all[a] * (Real(1) + Real(1e-9)) / Real(256);
-                SPMHD_IVDEP
-                for (std::size_t j = 0; j < count; ++j) {
-                    const Real hb = hb_all[nb[j]];
-                    out[j] = (Real(q8[j]) + Real(1)) * bound < R * hb * R * hb ? 0 : 1;
+                for (std::size_t j = 0; j < count; j += 8) {  // 8 at a time, in increasing j
+                    unsigned undecided = detail::tag_undecided(nb + j, q8 + j, std::min<std::size_t>(8, count - j),
+                                                               hb_all, bound, R);
+                    for (; undecided != 0; undecided &= undecided - 1) {  // a few per cent of the pairs
+                        const list_index_t b = nb[j + static_cast<std::size_t>(std::countr_zero(undecided))];
+                        if (outside_b(b)) mine.emplace_back(b, static_cast<list_index_t>(a));
+                    }
                 }
-                for (std::size_t j = 0; j < count; ++j)  // a few per cent of the pairs
-                    if (out[j] && outside_b(nb[j])) mine.emplace_back(nb[j], static_cast<list_index_t>(a));
             } else {
                 SPMHD_IVDEP
                 for (std::size_t j = 0; j < count; ++j) out[j] = outside_b(nb[j]) ? 1 : 0;

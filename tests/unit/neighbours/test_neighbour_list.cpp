@@ -1,14 +1,17 @@
 // SPDX-License-Identifier: MIT
-// Neighbour lists from the cell grid equal brute force: random and clustered (1000:1), open and periodic.
+// Neighbour lists from the cell grid equal brute force: random and clustered (1000:1), open and periodic; the
+// assembler of the density pass's lists; the tag test of extra_pairs.
 #include <catch2/catch.hpp>
 
 #include <spmhd/neighbours.hpp>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <random>
 #include <set>
+#include <vector>
 #ifdef _OPENMP
 #include <omp.h>
 #endif
@@ -207,4 +210,37 @@ TEST_CASE("a copy of a CsrAssembler holds its own sets", "[neighbours]") {
     bool empty = true;
     for (spmhd::index_t a = 0; a < n; ++a) empty = empty && early.count(a) == 0;
     CHECK(empty);
+}
+
+TEST_CASE("tag_undecided flags exactly the neighbours whose tag cannot place a inside b's kernel", "[neighbours]") {
+    // extra_pairs' first test of a pair, 8 neighbours at a time (vectorised where the target has AVX-512: this test
+    // is built for the machine it runs on, tests/CMakeLists.txt), against its definition one neighbour at a time:
+    // bit i set unless (q8_i + 1) bound < (R h_b)^2.  Tags and h_b spread across the threshold, every length 0..8.
+    using spmhd::neighbours::list_index_t;
+    std::mt19937_64 rng(23);
+    std::uniform_int_distribution<int> tag(0, 255);
+    std::uniform_real_distribution<double> spread(0.5, 1.5);
+    const double R = 2.0, ha = 0.1;
+    const double bound = R * ha * R * ha * (1.0 + 1e-9) / 256.0;
+    std::vector<double> h(64);
+    for (auto& v : h) v = ha * spread(rng);
+    std::size_t flagged = 0, total = 0;
+    for (int trial = 0; trial < 200; ++trial) {
+        for (std::size_t len = 0; len <= 8; ++len) {
+            std::vector<list_index_t> nb(8);
+            std::vector<std::uint8_t> q8(8);
+            for (std::size_t i = 0; i < 8; ++i) nb[i] = list_index_t(rng() % h.size()), q8[i] = std::uint8_t(tag(rng));
+            unsigned want = 0;
+            for (std::size_t i = 0; i < len; ++i) {
+                const double hb = h[nb[i]];
+                if (!((double(q8[i]) + 1.0) * bound < R * hb * R * hb)) want |= 1u << i;
+            }
+            const unsigned got = spmhd::neighbours::detail::tag_undecided(nb.data(), q8.data(), len, h.data(), bound, R);
+            REQUIRE(got == want);
+            flagged += std::size_t(std::popcount(got));
+            total += len;
+        }
+    }
+    CHECK(flagged > total / 10);  // both outcomes are common
+    CHECK(flagged < total - total / 10);
 }
