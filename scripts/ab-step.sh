@@ -9,12 +9,15 @@
 #   REV_A, REV_B  git revisions (commit, branch, HEAD~1) or WORKTREE for the working tree's include/
 #   NX 64, STEPS 12, PHASE step (or neighbours, density, force, update), LAYOUT uniform (or clustered: 1000:1)
 # Environment: CXX (default g++), FLAGS (default the benchmarks' "-O3 -march=native -fno-math-errno
-#   -mprefer-vector-width=512"), OMP_NUM_THREADS (default 1).
+#   -mprefer-vector-width=512"), OMP_NUM_THREADS (default 1), GLIBC_TUNABLES (default
+#   glibc.malloc.mmap_threshold=33554432: the columns of both sides from the heap.  With glibc's default the side
+#   built first got its columns from mmap, each at the same offset in a page, and the other from the heap, after the
+#   first's frees had raised the threshold: an identical pair gave 0.953 at 64^3, 1.003 with this setting).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
 if [ $# -lt 2 ]; then
-    sed -n '3,12p' "$0" >&2
+    sed -n '3,15p' "$0" >&2
     exit 2
 fi
 rev_a="$1" rev_b="$2" nx="${3:-64}" steps="${4:-12}" phase="${5:-step}" layout="${6:-uniform}"
@@ -41,4 +44,5 @@ wait "$side_a"
 wait "$side_b"
 "$cxx" "${common[@]}" benchmarks/ab/ab_main.cpp "$work/a.o" "$work/b.o" -o "$work/ab" -lbenchmark -lpthread
 echo "A = $rev_a, B = $rev_b ($cxx ${flags[*]}, OMP_NUM_THREADS=${OMP_NUM_THREADS:-1})"
-OMP_NUM_THREADS="${OMP_NUM_THREADS:-1}" "$work/ab" "$nx" "$steps" "$phase" "$layout"
+OMP_NUM_THREADS="${OMP_NUM_THREADS:-1}" GLIBC_TUNABLES="${GLIBC_TUNABLES:-glibc.malloc.mmap_threshold=33554432}" \
+    "$work/ab" "$nx" "$steps" "$phase" "$layout"
