@@ -124,8 +124,8 @@ public:
     }
     /// The most particles in a cluster of several groups: 8 leaf_size.  On a lattice aligned with the box's halvings
     /// a cluster is a 4x4x4 block of eight 2x2x2 leaves (the octants of an 8x8x8 node hold 64); where the tree splits
-    /// unevenly (a disordered distribution, a lattice not aligned with the halvings) its subtrees of up to 128 share
-    /// one walk: 4 leaf_size left those on average half as large (density phase -14% once the benchmark's flow has
+    /// unevenly (a disordered distribution, a lattice not aligned with the halvings) its subtrees of up to 8 leaf_size
+    /// share one walk: 4 leaf_size left those on average half as large (density phase -14% once the benchmark's flow has
     /// disordered a 32^3 lattice, step -3.3% at 64^3; no change on the aligned lattice).
     std::size_t cluster_size() const noexcept { return 8 * leaf_size_; }
     /// Slot j holds particle index_of(j); order() is that permutation (particles along the Morton curve).
