@@ -335,7 +335,7 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
         // The candidates reach margin R h: room for h to grow in the iteration without a new compaction (1.06 times
         // the kernel's volume).  The h predicted by the drift converges in one pass (1.00 iterations per particle in a
         // long run of the benchmark's flow), so a small margin is enough: 1.02 instead of 1.1 took the density phase
-        // from 743 to 716 ns per particle at 64^3 (mhd_turbulence_box, 1 thread, 39 steps), with as few compactions.
+        // from 728 to 688 ns per particle at 64^3 (mhd_turbulence_box --tend 0.12, 1 thread), with as few compactions.
         constexpr Real margin = Real(1.02);
         auto bounds = [&](std::size_t first, std::size_t last) {  // of the particles in slots [first, last)
             Bounds b{Vec<Dim, Real>::Constant(std::numeric_limits<Real>::max()),

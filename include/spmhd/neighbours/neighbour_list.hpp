@@ -407,7 +407,7 @@ inline CsrList merge(const CsrList& g, const CsrList& s) {
 namespace detail {
 /// Of `len` <= 8 neighbours b = nb[i] of a with tags q8[i] (CsrAssembler: floor(256 r^2/(R h_a)^2)), the bits i of
 /// those whose tag cannot show that a lies inside b's kernel: not (q8 + 1) bound < (R h_b)^2, with bound = (R h_a)^2
-/// (1 + 1e-9)/256 (extra_pairs).  Vectorised with a masked tail (8 h_b gathered at once).
+/// (1 + 1e-9)/256 (extra_pairs).  Vectorised with a masked tail (the 8 h_b by scalar loads).
 template <class Real>
 unsigned tag_undecided(const list_index_t* nb, const std::uint8_t* q8, std::size_t len, const Real* h, Real bound,
                        Real R) noexcept {
@@ -471,13 +471,11 @@ void extra_pairs(const List& g, const Box<Dim, Real>& box, const Eigen::Array<Re
         }
         auto& mine = ws.extras[static_cast<std::size_t>(tid)].value;
         mine.clear();
-        std::vector<std::uint8_t> outside;  // per neighbour: 1 when a lies outside b's own kernel
+        std::vector<std::uint8_t> outside;  // untagged lists: per neighbour, 1 when a lies outside b's own kernel
         const index_t lo = n * tid / nt, hi = n * (tid + 1) / nt;
         for (index_t a = lo; a < hi; ++a) {
             const list_index_t* nb = g.begin(a);
             const std::size_t count = g.count(a);
-            if (outside.size() < count) outside.resize(count);
-            std::uint8_t* out = outside.data();
             Real xa[Dim];
             for (int k = 0; k < Dim; ++k) xa[k] = xk[k][a];
             auto outside_b = [&](list_index_t b) {  // the exact test: r2_ab as b's own density pass saw it
@@ -503,6 +501,8 @@ void extra_pairs(const List& g, const Box<Dim, Real>& box, const Eigen::Array<Re
                     }
                 }
             } else {
+                if (outside.size() < count) outside.resize(count);
+                std::uint8_t* out = outside.data();
                 SPMHD_IVDEP
                 for (std::size_t j = 0; j < count; ++j) out[j] = outside_b(nb[j]) ? 1 : 0;
                 for (std::size_t j = 0; j < count; ++j)  // usually none
