@@ -407,10 +407,11 @@ inline CsrList merge(const CsrList& g, const CsrList& s) {
 namespace detail {
 /// Of `len` <= 8 neighbours b = nb[i] of a with tags q8[i] (CsrAssembler: floor(256 r^2/(R h_a)^2)), the bits i of
 /// those whose tag cannot show that a lies inside b's kernel: not (q8 + 1) bound < (R h_b)^2, with bound = (R h_a)^2
-/// (1 + 1e-9)/256 (extra_pairs).  Vectorised with a masked tail (the 8 h_b by scalar loads).
+/// (1 + 1e-9)/256 (extra_pairs).  Vectorised with a masked tail (the 8 h_b by scalar loads).  Always inlined: GCC 12
+/// left it a call per 8 pairs (3.8% of the step's samples), and inlined the neighbour phase takes 0.93 of the time.
 template <class Real>
-unsigned tag_undecided(const list_index_t* nb, const std::uint8_t* q8, std::size_t len, const Real* h, Real bound,
-                       Real R) noexcept {
+[[gnu::always_inline]] inline unsigned tag_undecided(const list_index_t* nb, const std::uint8_t* q8, std::size_t len,
+                                                     const Real* h, Real bound, Real R) noexcept {
 #if defined(SPMHD_LIST_AVX512)
     if constexpr (std::is_same_v<Real, double>) {
         const __mmask8 lanes = static_cast<__mmask8>(len >= 8 ? 0xFFu : (1u << len) - 1u);
