@@ -415,7 +415,8 @@ template <class Real>
 #if defined(SPMHD_LIST_AVX512)
     if constexpr (std::is_same_v<Real, double>) {
         const __mmask8 lanes = static_cast<__mmask8>(len >= 8 ? 0xFFu : (1u << len) - 1u);
-        // h_b by scalar loads (a vgatherdpd of 8 takes longer here); lanes past len read h[nb[0]]
+        // h_b by scalar loads (a vgatherdpd of 8 takes longer here); lanes past len read h[nb[0]], so nb[0] must be
+        // readable even for len 0 (extra_pairs calls it with len >= 1)
         auto at = [&](std::size_t i) { return h[nb[i < len ? i : 0]]; };
         const __m512d hb = _mm512_set_pd(at(7), at(6), at(5), at(4), at(3), at(2), at(1), at(0));
         // (the zero-masking form: GCC 12 warns of the plain one's undefined source)
