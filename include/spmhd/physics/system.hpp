@@ -312,8 +312,8 @@ public:
         drifted_ += dt;
     }
 
-    /// The first half of a kick-drift-kick step (time/leapfrog.hpp) in one pass over the particles, each array read
-    /// and written once: the arithmetic of kick(kick_dt), saving v, u, B/rho and psi, drift(drift_dt) and
+    /// The first half of a kick-drift-kick step (time/leapfrog.hpp) in one pass over blocks of particles, each array
+    /// read and written once: the arithmetic of kick(kick_dt), saving v, u, B/rho and psi, drift(drift_dt) and
     /// kick(predict_dt) in turn, and the same bits,
     ///   v^{1/2} = v + kick_dt a (no kick where kick_dt = 0), saved in `half` (and u, B/rho, psi likewise);
     ///   x += drift_dt v^{1/2} (wrapped), h predicted as drift() does;  v* = v^{1/2} + predict_dt a (and u*, B*, psi*).
@@ -328,38 +328,56 @@ public:
         half.v.resize(n, vdim);
         half.u.resize(n);
         if constexpr (Phys::magnetic) { half.Bevol.resize(n, vdim); half.psi.resize(n); }
+        // In blocks of up to 32768 particles (update_block), field by field: each loop streams 3-5 columns, not the
+        // ~36 of one loop over every field.  The columns are large allocations, each usually its own mmap and so at
+        // the same offset in its page as the others; one loop over all of them made the update phase ~3 times as
+        // long at 64^3 (scripts/ab-step.sh, every column from mmap: 0.35 with the blocks, and 1.00-1.03 with every
+        // column from the heap).  The same arithmetic for each particle: the same bits.
+        const index_t block = update_block(n);
 #pragma omp parallel for schedule(static)
-        for (index_t a = 0; a < n; ++a) {
-            const bool free = !ps_.is_fixed(a);
-            const bool kick = open && free;
-            for (int k = 0; k < vdim; ++k) {
-                const real_type v = kick ? ps_.v(a, k) + kick_dt * ps_.a(a, k) : ps_.v(a, k);
-                half.v(a, k) = v;
-                if (free) ps_.v(a, k) = v + predict_dt * ps_.a(a, k);
-                if (k < dim) ps_.x(a, k) = box_.wrap(k, ps_.x(a, k) + drift_dt * v);  // (v^{1/2})
-            }
-            {
+        for (index_t a0 = 0; a0 < n; a0 += block) {
+            const index_t a1 = std::min(n, a0 + block);
+            for (int k = 0; k < vdim; ++k)
+                for (index_t a = a0; a < a1; ++a) {
+                    const bool free = !ps_.is_fixed(a);
+                    const bool kick = open && free;
+                    const real_type v = kick ? ps_.v(a, k) + kick_dt * ps_.a(a, k) : ps_.v(a, k);
+                    half.v(a, k) = v;
+                    if (free) ps_.v(a, k) = v + predict_dt * ps_.a(a, k);
+                    if (k < dim) ps_.x(a, k) = box_.wrap(k, ps_.x(a, k) + drift_dt * v);  // (v^{1/2})
+                }
+            for (index_t a = a0; a < a1; ++a) {
+                const bool free = !ps_.is_fixed(a);
+                const bool kick = open && free;
                 const real_type u = kick && evolve_u ? ps_.u[a] + kick_dt * ps_.du[a] : ps_.u[a];
                 half.u[a] = u;
                 if (free && evolve_u) ps_.u[a] = u + predict_dt * ps_.du[a];
             }
             if constexpr (Phys::magnetic) {
-                for (int k = 0; k < vdim; ++k) {
-                    const real_type B =
-                        kick && evolve_B ? ps_.Bevol(a, k) + kick_dt * ps_.dBevol(a, k) : ps_.Bevol(a, k);
-                    half.Bevol(a, k) = B;
-                    if (free && evolve_B) ps_.Bevol(a, k) = B + predict_dt * ps_.dBevol(a, k);
+                for (int k = 0; k < vdim; ++k)
+                    for (index_t a = a0; a < a1; ++a) {
+                        const bool free = !ps_.is_fixed(a);
+                        const bool kick = open && free;
+                        const real_type B =
+                            kick && evolve_B ? ps_.Bevol(a, k) + kick_dt * ps_.dBevol(a, k) : ps_.Bevol(a, k);
+                        half.Bevol(a, k) = B;
+                        if (free && evolve_B) ps_.Bevol(a, k) = B + predict_dt * ps_.dBevol(a, k);
+                    }
+                for (index_t a = a0; a < a1; ++a) {
+                    const bool free = !ps_.is_fixed(a);
+                    const bool kick = open && free;
+                    const real_type psi = kick ? ps_.psi[a] + kick_dt * ps_.dpsi[a] : ps_.psi[a];
+                    half.psi[a] = psi;
+                    if (free) ps_.psi[a] = psi + predict_dt * ps_.dpsi[a];
                 }
-                const real_type psi = kick ? ps_.psi[a] + kick_dt * ps_.dpsi[a] : ps_.psi[a];
-                half.psi[a] = psi;
-                if (free) ps_.psi[a] = psi + predict_dt * ps_.dpsi[a];
             }
-            if (free) ps_.h[a] *= predicted_h_factor(a, drift_dt);
+            for (index_t a = a0; a < a1; ++a)
+                if (!ps_.is_fixed(a)) ps_.h[a] *= predicted_h_factor(a, drift_dt);
         }
         drifted_ += drift_dt;
     }
 
-    /// The end of a kick-drift-kick step in one pass over the particles: the closing kick from the saved half step
+    /// The end of a kick-drift-kick step in one pass over blocks of particles: the closing kick from the saved half step
     ///   v^{n+1} = v^{1/2} + close_dt a (and u, B/rho, psi; free particles), B = rho (B/rho), and the check of
     /// end_step(dt), then its switch updates and t += dt (the same bits as the closing kick and end_step(dt)).
     template <class Half>
@@ -369,21 +387,30 @@ public:
         constexpr bool evolve_B = Phys::magnetic && !Phys::euler_potentials;
         const index_t n = ps_.size();
         index_t bad = n;  // the first bad particle, for any number of threads
+        // in blocks, field by field, as kick_drift_predict
+        const index_t block = update_block(n);
 #pragma omp parallel for schedule(static) reduction(min : bad)
-        for (index_t a = 0; a < n; ++a) {
-            if (!ps_.is_fixed(a)) {
-                for (int k = 0; k < vdim; ++k) ps_.v(a, k) = half.v(a, k) + close_dt * ps_.a(a, k);
-                if constexpr (evolve_u) ps_.u[a] = half.u[a] + close_dt * ps_.du[a];
-                if constexpr (Phys::magnetic) {
-                    if constexpr (evolve_B)
-                        for (int k = 0; k < vdim; ++k)
-                            ps_.Bevol(a, k) = half.Bevol(a, k) + close_dt * ps_.dBevol(a, k);
-                    ps_.psi[a] = half.psi[a] + close_dt * ps_.dpsi[a];
-                }
+        for (index_t a0 = 0; a0 < n; a0 += block) {
+            const index_t a1 = std::min(n, a0 + block);
+            for (int k = 0; k < vdim; ++k)
+                for (index_t a = a0; a < a1; ++a)
+                    if (!ps_.is_fixed(a)) ps_.v(a, k) = half.v(a, k) + close_dt * ps_.a(a, k);
+            if constexpr (evolve_u)
+                for (index_t a = a0; a < a1; ++a)
+                    if (!ps_.is_fixed(a)) ps_.u[a] = half.u[a] + close_dt * ps_.du[a];
+            if constexpr (Phys::magnetic) {
+                if constexpr (evolve_B)
+                    for (int k = 0; k < vdim; ++k)
+                        for (index_t a = a0; a < a1; ++a)
+                            if (!ps_.is_fixed(a)) ps_.Bevol(a, k) = half.Bevol(a, k) + close_dt * ps_.dBevol(a, k);
+                for (index_t a = a0; a < a1; ++a)
+                    if (!ps_.is_fixed(a)) ps_.psi[a] = half.psi[a] + close_dt * ps_.dpsi[a];
             }
             if constexpr (evolve_B)  // corrected, not predicted, B/rho (as field_from_Bevol)
-                for (int k = 0; k < vdim; ++k) ps_.B(a, k) = ps_.rho[a] * ps_.Bevol(a, k);
-            if (bad_state(a)) bad = std::min(bad, a);
+                for (int k = 0; k < vdim; ++k)
+                    for (index_t a = a0; a < a1; ++a) ps_.B(a, k) = ps_.rho[a] * ps_.Bevol(a, k);
+            for (index_t a = a0; a < a1; ++a)
+                if (bad_state(a)) bad = std::min(bad, a);
         }
         for_each_term([&](const auto& t) { if constexpr (requires { t.update(ps_, dt); }) t.update(ps_, dt); });
         report_bad_state(bad);
@@ -457,6 +484,9 @@ public:
     }
 
 private:
+    /// Particles per block of the update passes (kick_drift_predict, close_step): at most 32768 (256 KB of each
+    /// column), and some 16 blocks or more, so that every thread takes several.
+    static index_t update_block(index_t n) noexcept { return std::clamp<index_t>(n / 16, 1024, 32768); }
     void reorder_if_due() {  // (timed with the step's end, in the update phase)
         if (reorder_every_ > 0 && steps_ % reorder_every_ == 0) reorder_particles();
     }
