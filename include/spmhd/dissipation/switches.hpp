@@ -90,7 +90,9 @@ struct CullenDehnen {
             const Real ddivv_dt = ps.ddivv_dt[a];
             const Real self = ps.divv[a] < 0 ? -ps.w_self[a] : ps.w_self[a];
             const Real R = (ps.switch_sum[a] + self) / ps.rho[a];
-            const Real lim = Real(2) * std::pow(std::max(Real(1) - R, Real(0)), 4) * ps.divv[a];
+            // (1 - R)^4 by two squarings: std::pow took ~a fifth of the update phase
+            const Real one_minus_R = std::max(Real(1) - R, Real(0)), square = one_minus_R * one_minus_R;
+            const Real lim = Real(2) * (square * square) * ps.divv[a];
             const Real lim2 = lim * lim;
             const Real xi = lim2 + ps.shear2[a] > 0 ? lim2 / (lim2 + ps.shear2[a]) : Real(0);
             const Real A = xi * std::max(-ddivv_dt, Real(0));
