@@ -377,7 +377,8 @@ public:
         drifted_ += drift_dt;
     }
 
-    /// The end of a kick-drift-kick step in one pass over blocks of particles: the closing kick from the saved half step
+    /// The end of a kick-drift-kick step in one pass over blocks of particles: the closing kick from the saved
+    /// half step
     ///   v^{n+1} = v^{1/2} + close_dt a (and u, B/rho, psi; free particles), B = rho (B/rho), and the check of
     /// end_step(dt), then its switch updates and t += dt (the same bits as the closing kick and end_step(dt)).
     template <class Half>
@@ -484,8 +485,8 @@ public:
     }
 
 private:
-    /// Particles per block of the update passes (kick_drift_predict, close_step): at most 32768 (256 KB of each
-    /// column), and some 16 blocks or more, so that every thread takes several.
+    /// Particles per block of the update passes (kick_drift_predict, close_step): n/16 (16 blocks, so that every
+    /// thread takes several), within [1024, 32768] (at most 256 KB of each column).
     static index_t update_block(index_t n) noexcept { return std::clamp<index_t>(n / 16, 1024, 32768); }
     void reorder_if_due() {  // (timed with the step's end, in the update phase)
         if (reorder_every_ > 0 && steps_ % reorder_every_ == 0) reorder_particles();
