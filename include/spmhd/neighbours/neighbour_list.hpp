@@ -384,8 +384,27 @@ inline CsrList transpose(const CsrList& l) {
 /// Scratch of extra_pairs() and symmetric_from_gather(), kept between calls so that a steady state allocates nothing.
 struct ListWorkspace {
     std::vector<CacheLinePadded<std::vector<std::pair<list_index_t, list_index_t>>>> extras;  ///< per thread: (b, a)
-    std::vector<std::size_t> fill;
 };
+
+namespace detail {
+/// `list` (its storage reused) over n particles from the pairs (b, a) of the first `parts` vectors: row b holds the
+/// a of its pairs in the vectors' order (a counting sort).  Each row's offset serves as its cursor while it fills, so
+/// no array of cursors beside the list (8 bytes per particle) is needed: after the fill offset[b] is where row b + 1
+/// starts, and the offsets are shifted back by one row.
+template <class Pairs>
+void fill_by_rows(CsrList& list, index_t n, const std::vector<CacheLinePadded<Pairs>>& pairs, int parts) {
+    list.offset.assign(static_cast<std::size_t>(n) + 1, 0);
+    for (int t = 0; t < parts; ++t)
+        for (const auto& e : pairs[static_cast<std::size_t>(t)].value)
+            ++list.offset[static_cast<std::size_t>(e.first) + 1];
+    for (std::size_t a = 1; a < list.offset.size(); ++a) list.offset[a] += list.offset[a - 1];
+    list.index.resize(list.offset.back());
+    for (int t = 0; t < parts; ++t)  // offset[b] is row b's cursor: afterwards, row b + 1's start
+        for (const auto& e : pairs[static_cast<std::size_t>(t)].value) list.index[list.offset[e.first]++] = e.second;
+    for (std::size_t b = list.offset.size() - 1; b > 0; --b) list.offset[b] = list.offset[b - 1];
+    list.offset[0] = 0;
+}
+}  // namespace detail
 
 /// The union of two lists over the same particles, particle by particle: g's neighbours in their order, then those
 /// of s not in g, in s's order.  O(pairs), with a marker array per thread (mark[b] == a: b is in g(a)).
@@ -512,14 +531,8 @@ void extra_pairs(const List& g, const Box<Dim, Real>& box, const Eigen::Array<Re
             }
         }
     }
-    extra.offset.assign(static_cast<std::size_t>(n) + 1, 0);
-    for (int t = 0; t < threads; ++t)
-        for (const auto& e : ws.extras[static_cast<std::size_t>(t)].value) ++extra.offset[static_cast<std::size_t>(e.first) + 1];
-    for (std::size_t a = 1; a < extra.offset.size(); ++a) extra.offset[a] += extra.offset[a - 1];
-    extra.index.resize(extra.offset.back());
-    ws.fill.assign(extra.offset.begin(), extra.offset.end() - 1);
-    for (int t = 0; t < threads; ++t)  // in thread order, each in increasing a: extra(b) in increasing a
-        for (const auto& e : ws.extras[static_cast<std::size_t>(t)].value) extra.index[ws.fill[e.first]++] = e.second;
+    // in thread order, each thread's pairs in increasing a: extra(b) in increasing a
+    detail::fill_by_rows(extra, n, ws.extras, threads);
 }
 
 namespace detail {
