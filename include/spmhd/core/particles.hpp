@@ -121,15 +121,19 @@ struct ParticleData {
     /// Reorder every field: particle j becomes the particle order[j] was (order: a permutation of 0 .. size()-1).
     /// One component at a time through one scratch column, so that it needs 8 bytes per particle beside the fields.
     void permute(const index_t* order) {
+        Scalars column(size());
+        permute(order, column.data());
+    }
+    /// The same through the caller's scratch column of size() numbers (System: its idle step scratch).
+    void permute(const index_t* order, Real* scratch) {
         const index_t n = size();
-        Scalars scratch(n);
         auto move_rows = [&](auto& col) {
             if (col.rows() == 0) return;  // a released field (release_nonideal_fields) stays empty
             for (Eigen::Index k = 0; k < col.cols(); ++k) {
                 Real* c = col.col(k).data();
 #pragma omp parallel for schedule(static)
                 for (index_t j = 0; j < n; ++j) scratch[j] = c[order[j]];
-                std::copy(scratch.data(), scratch.data() + n, c);
+                std::copy(scratch, scratch + n, c);
             }
         };
         move_rows(x); move_rows(v); move_rows(m); move_rows(h); move_rows(u); move_rows(alpha);

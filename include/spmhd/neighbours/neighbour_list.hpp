@@ -192,14 +192,16 @@ public:
 
     /// After the particles were permuted (particle j is the one `order[j]` was; inverse[order[j]] = j): the sets
     /// renamed in place, particle j's set the one order[j] had, each entry b now inverse[b] (same order, same tags).
-    void relabel(const index_t* order, const list_index_t* inverse) {
+    /// `inverse` holds integers of any arithmetic type (System: reals in its step scratch).
+    template <class Index>
+    void relabel(const index_t* order, const Index* inverse) {
         const std::size_t n = where_.size();
 #pragma omp parallel for schedule(static)
         for (std::size_t a = 0; a < n; ++a) {  // (each entry belongs to one particle's set)
             const Slot& s = where_[a];
             if (s.count == 0) continue;
             list_index_t* e = s.block->index.data() + s.first;
-            for (std::uint32_t k = 0; k < s.count; ++k) e[k] = inverse[e[k]];
+            for (std::uint32_t k = 0; k < s.count; ++k) e[k] = static_cast<list_index_t>(inverse[e[k]]);
         }
         // where_[j] = the old where_[order[j]], in place along the permutation's cycles (a bit per particle aside)
         std::vector<bool> done(n, false);
@@ -533,6 +535,25 @@ void extra_pairs(const List& g, const Box<Dim, Real>& box, const Eigen::Array<Re
     }
     // in thread order, each thread's pairs in increasing a: extra(b) in increasing a
     detail::fill_by_rows(extra, n, ws.extras, threads);
+}
+
+/// After the particles were permuted (as CsrAssembler::relabel: inverse[order[j]] = j, integers of any arithmetic
+/// type): extra_pairs()' list renamed, row inverse[b] the renamed row b, in increasing index, so that it is what
+/// extra_pairs() finds on the renamed gather list and positions (the same pairs and the same exact test), without the
+/// search: O(n + pairs), the pairs passing through the workspace.
+template <class Index>
+void relabel_extra_pairs(CsrList& extra, const Index* inverse, ListWorkspace& ws) {
+    const index_t n = extra.particles();
+    if (ws.extras.empty()) ws.extras.resize(1);
+    auto& pairs = ws.extras[0].value;
+    pairs.clear();
+    for (index_t b = 0; b < n; ++b)
+        for (const list_index_t* c = extra.begin(b); c != extra.end(b); ++c)
+            pairs.emplace_back(static_cast<list_index_t>(inverse[b]), static_cast<list_index_t>(inverse[*c]));
+    detail::fill_by_rows(extra, n, ws.extras, 1);
+    for (index_t b = 0; b < n; ++b)  // (a row holds a few pairs at most)
+        std::sort(extra.index.begin() + static_cast<std::ptrdiff_t>(extra.offset[static_cast<std::size_t>(b)]),
+                  extra.index.begin() + static_cast<std::ptrdiff_t>(extra.offset[static_cast<std::size_t>(b) + 1]));
 }
 
 namespace detail {

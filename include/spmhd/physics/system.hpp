@@ -5,6 +5,7 @@
 #include "spmhd/core/box.hpp"
 #include "spmhd/core/errors.hpp"
 #include "spmhd/core/particles.hpp"
+#include "spmhd/core/step_scratch.hpp"
 #include "spmhd/core/validate.hpp"
 #include "spmhd/divb/policies.hpp"
 #include "spmhd/kernel/evaluate.hpp"
@@ -447,26 +448,29 @@ public:
     /// Permute the particles into the Morton order of the last density pass's tree (ParticleData::permute: particle j
     /// becomes the one in slot j), with the tree and the neighbour list renamed to match, so that the next step goes on
     /// from exactly the state that was (the same neighbours, in the same order within the gather list; only the few
-    /// extra pairs, found again, are then summed in another order: round-off).  Between steps only (a stepper holds no
-    /// per-particle state then).
+    /// extra pairs, renamed into increasing new index, are then summed in another order: round-off).  Between steps
+    /// only (a stepper holds no per-particle state then).
     void reorder_particles() {
+        static_assert(std::numeric_limits<real_type>::digits >= std::numeric_limits<neighbours::list_index_t>::digits,
+                      "spmhd::System::reorder_particles: the step scratch holds particle indices as real_type");
         const auto n = static_cast<std::size_t>(ps_.size());
         const index_t* order = tree_.order();  // (read until relabel_in_order, last)
-        std::vector<neighbours::list_index_t> inverse(n);  // (the lists' own index type: a few bytes per particle)
+        // The step's scratch, idle between steps, holds a column for the permutation and the inverse permutation (as
+        // reals, exact), so that reordering needs no memory beyond the step's own.
+        real_type* const column = detail::step_scratch<real_type>(2 * n);
+        real_type* const inverse = column + n;
+#pragma omp parallel for schedule(static)
+        for (std::size_t j = 0; j < n; ++j) inverse[static_cast<std::size_t>(order[j])] = real_type(j);
+        ps_.permute(order, column);
+#pragma omp parallel for schedule(static)
         for (std::size_t j = 0; j < n; ++j)
-            inverse[static_cast<std::size_t>(order[j])] = static_cast<neighbours::list_index_t>(j);
-        ps_.permute(order);
-        std::vector<neighbours::list_index_t> renamed(n);  // (fits: the lists' own check)
-        for (std::size_t j = 0; j < n; ++j)
-            renamed[j] = static_cast<neighbours::list_index_t>(
-                original_.empty() ? order[j] : index_t(original_[static_cast<std::size_t>(order[j])]));
-        original_ = std::move(renamed);
-        assembler_.relabel(order, inverse.data());
-        std::vector<neighbours::list_index_t>().swap(inverse);  // (given back before the extra pairs' pass)
-        // the extra pairs found again from the renamed gather list (the same pairs, now in increasing new index; in
-        // their storage, so no second copy of them is held)
-        neighbours::extra_pairs(assembler_, box_, ps_.x, ps_.h, real_type(Phys::kernel_type::support), extra_,
-                                list_workspace_);
+            column[j] = real_type(original_.empty() ? order[j] : index_t(original_[static_cast<std::size_t>(order[j])]));
+        original_.resize(n);  // (the lists' own index type: fits, the lists' own check)
+#pragma omp parallel for schedule(static)
+        for (std::size_t j = 0; j < n; ++j) original_[j] = static_cast<neighbours::list_index_t>(column[j]);
+        assembler_.relabel(order, inverse);
+        // the extra pairs renamed, each row in increasing new index: what extra_pairs() would find again, bitwise
+        neighbours::relabel_extra_pairs(extra_, inverse, list_workspace_);
         tree_.relabel_in_order();
     }
     /// The index particle a had when the System was constructed (a, until the particles are first reordered).

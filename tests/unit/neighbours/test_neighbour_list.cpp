@@ -244,3 +244,36 @@ TEST_CASE("tag_undecided flags exactly the neighbours whose tag cannot place a i
     CHECK(flagged > total / 10);  // both outcomes are common
     CHECK(flagged < total - total / 10);
 }
+
+TEST_CASE("extra pairs renamed after a permutation are those extra_pairs finds on the permuted particles",
+          "[neighbours]") {
+    const auto c = make_cloud<3>(1500, true, true, 11u);  // 1000:1: many pairs that only the wider kernel reaches
+    const double R = 2.0;
+    const auto g = spmhd::neighbours::brute_force(c.box, c.x, c.h, R, spmhd::neighbours::gather);
+    spmhd::neighbours::CsrList extra;
+    spmhd::neighbours::ListWorkspace ws;
+    spmhd::neighbours::extra_pairs(g, c.box, c.x, c.h, R, extra, ws);
+    REQUIRE(extra.pairs() > 100);
+    // a random permutation: particle j becomes the one order[j] was (inverse as reals, as System keeps it)
+    const spmhd::index_t n = g.particles();
+    std::vector<spmhd::index_t> order(static_cast<std::size_t>(n));
+    for (spmhd::index_t j = 0; j < n; ++j) order[std::size_t(j)] = j;
+    std::shuffle(order.begin(), order.end(), std::mt19937_64(29u));
+    std::vector<double> inverse(order.size());
+    for (std::size_t j = 0; j < order.size(); ++j) inverse[std::size_t(order[j])] = double(j);
+    auto permuted = c;
+    spmhd::neighbours::CsrList renamed;  // the gather list renamed: row j the row order[j] had, entries inverse[b]
+    for (spmhd::index_t j = 0; j < n; ++j) {
+        const spmhd::index_t from = order[std::size_t(j)];
+        permuted.x.row(j) = c.x.row(from);
+        permuted.h[j] = c.h[from];
+        for (auto it = g.begin(from); it != g.end(from); ++it)
+            renamed.index.push_back(static_cast<spmhd::neighbours::list_index_t>(inverse[*it]));
+        renamed.offset.push_back(renamed.index.size());
+    }
+    spmhd::neighbours::CsrList found;
+    spmhd::neighbours::extra_pairs(renamed, permuted.box, permuted.x, permuted.h, R, found, ws);
+    spmhd::neighbours::relabel_extra_pairs(extra, inverse.data(), ws);
+    CHECK(extra.offset == found.offset);
+    CHECK(extra.index == found.index);  // each row in increasing new index, as extra_pairs orders them
+}

@@ -92,6 +92,14 @@ void compare(Sys reordered, Sys plain, int interval, int steps) {
         same_neighbours = mine == theirs;
     }
     CHECK(same_neighbours);
+    // the extra pairs were renamed, not searched for again: the same as a search on the renamed gather list
+    const auto list = reordered.neighbour_list();
+    spmhd::neighbours::CsrList found;
+    spmhd::neighbours::ListWorkspace ws;
+    spmhd::neighbours::extra_pairs(*list.gather, reordered.box(), p.x, p.h,
+                                   double(Sys::physics_type::kernel_type::support), found, ws);
+    CHECK(found.offset == list.extra->offset);
+    CHECK(found.index == list.extra->index);
 }
 }  // namespace
 
