@@ -540,17 +540,22 @@ void extra_pairs(const List& g, const Box<Dim, Real>& box, const Eigen::Array<Re
 /// After the particles were permuted (as CsrAssembler::relabel: inverse[order[j]] = j, integers of any arithmetic
 /// type): extra_pairs()' list renamed, row inverse[b] the renamed row b, in increasing index, so that it is what
 /// extra_pairs() finds on the renamed gather list and positions (the same pairs and the same exact test), without the
-/// search: O(n + pairs), the pairs passing through the workspace.
+/// search: O(n + pairs), the pairs passing through the workspace's vectors, each filled up to the room it has (which
+/// extra_pairs() left for these pairs) before the next, so that none grows.
 template <class Index>
 void relabel_extra_pairs(CsrList& extra, const Index* inverse, ListWorkspace& ws) {
     const index_t n = extra.particles();
     if (ws.extras.empty()) ws.extras.resize(1);
-    auto& pairs = ws.extras[0].value;
-    pairs.clear();
+    for (auto& v : ws.extras) v.value.clear();
+    std::size_t part = 0;
     for (index_t b = 0; b < n; ++b)
-        for (const list_index_t* c = extra.begin(b); c != extra.end(b); ++c)
-            pairs.emplace_back(static_cast<list_index_t>(inverse[b]), static_cast<list_index_t>(inverse[*c]));
-    detail::fill_by_rows(extra, n, ws.extras, 1);
+        for (const list_index_t* c = extra.begin(b); c != extra.end(b); ++c) {
+            while (part + 1 < ws.extras.size() && ws.extras[part].value.size() == ws.extras[part].value.capacity())
+                ++part;
+            ws.extras[part].value.emplace_back(static_cast<list_index_t>(inverse[b]),
+                                               static_cast<list_index_t>(inverse[*c]));
+        }
+    detail::fill_by_rows(extra, n, ws.extras, static_cast<int>(ws.extras.size()));
     for (index_t b = 0; b < n; ++b)  // (a row holds a few pairs at most)
         std::sort(extra.index.begin() + static_cast<std::ptrdiff_t>(extra.offset[static_cast<std::size_t>(b)]),
                   extra.index.begin() + static_cast<std::ptrdiff_t>(extra.offset[static_cast<std::size_t>(b) + 1]));
