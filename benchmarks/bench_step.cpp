@@ -15,10 +15,12 @@ using bench::Layout;
 using bench::MhdPhys;
 
 /// The steps are timed once the flow has disordered the lattice the particles start on, so that they measure what a
-/// long run's steps cost: relax_steps untimed steps first, once per fixture.  (At 64^3 the step costs some 20% more
-/// from step 15-20 on than in the first ten: more neighbours, irregular tree leaves, wider groups.  A step moves the
-/// particles the same fraction of their spacing at any resolution, dt being proportional to h.)
+/// long run's steps cost: relax_steps untimed steps first, once per fixture, a whole number of reordering periods.
+/// (At 64^3 the step costs some 20% more from step 15-20 on than in the first ten: more neighbours, irregular tree
+/// leaves, wider groups.  A step moves the particles the same fraction of their spacing at any resolution, dt being
+/// proportional to h.)
 inline constexpr long relax_steps = 20;
+static_assert(relax_steps % bench::reorder_interval == 0);
 
 template <class Phys>
 void BM_step(benchmark::State& state, Layout layout, double flops) {
@@ -26,16 +28,22 @@ void BM_step(benchmark::State& state, Layout layout, double flops) {
     while (f.sys.steps() < relax_steps) f.stepper.step(f.sys);
     f.sys.reset_phase_times();
     const bool peak_known = bench::reset_peak_resident();  // the peak over the timed steps, not the set-up's
+    // An iteration is one period of the reordering (reorder_interval steps, the last of which reorders), so that
+    // every timing holds the reordering's share, whatever the number of iterations: with an iteration of one step,
+    // the 1-3 iterations of 64^3 and 100^3 (steps 21-23) held no reordering, those of 32^3 some.
     long steps = 0;
     for (auto _ : state) {
-        f.stepper.step(f.sys);
-        ++steps;
+        for (int s = 0; s < bench::reorder_interval; ++s) f.stepper.step(f.sys);
+        steps += bench::reorder_interval;
         benchmark::DoNotOptimize(f.sys.particles().x.data());
         benchmark::ClobberMemory();
     }
     const double n = double(f.sys.particles().size());
     const double pairs = double(f.sys.force_stats().pairs);
-    bench::set_counters(state, n, pairs, flops + bench::flops_density_pair * double(f.sys.density_stats().neighbour_sum) / pairs);
+    // (per iteration: reorder_interval steps' particles and pairs; the flop count is per pair)
+    bench::set_counters(state, n * bench::reorder_interval, pairs * bench::reorder_interval,
+                        flops + bench::flops_density_pair * double(f.sys.density_stats().neighbour_sum) / pairs);
+    state.counters["neighbours"] = benchmark::Counter(pairs / n);
     state.counters["h_iterations"] = benchmark::Counter(double(f.sys.density_stats().total_iterations) / n);
     const auto& t = f.sys.phase_times();
     const double per = 1e9 / (double(steps) * n);  // ns per particle per step

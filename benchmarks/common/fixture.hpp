@@ -60,9 +60,10 @@ using MhdPhys = spmhd::MHD<3, spmhd::kernel::CubicSpline, spmhd::eos::IdealGas,
 inline constexpr double flops_density_pair = 60, flops_hydro_pair = 95, flops_mhd_pair = 230;
 
 /// Steps between reorderings of the particles along the Morton curve (System::set_reorder_interval) in the flows that
-/// bench_step and scripts/ab-step.sh evolve: each costs some 230 ns per particle at 64^3 (a sixth of a step); every
-/// 5 steps gave the shortest steps in scripts/ab-step.sh over 50 steps at 64^3 (3: 0.977, 5: 0.956, 10: 0.970,
-/// 20: 0.984 of the mean step without reordering).
+/// bench_step and scripts/ab-step.sh evolve: every 5 steps gave the shortest steps in scripts/ab-step.sh over 50
+/// steps at 64^3 (3: 0.977, 5: 0.956, 10: 0.970, 20: 0.984 of the mean step without reordering), when a reordering
+/// cost some 230 ns per particle at 64^3 (a sixth of a step; ~120-160 since its extra pairs are renamed, not searched
+/// for again).
 inline constexpr int reorder_interval = 5;
 
 enum class Layout { uniform, clustered };
