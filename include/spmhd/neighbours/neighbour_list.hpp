@@ -192,16 +192,14 @@ public:
 
     /// After the particles were permuted (particle j is the one `order[j]` was; inverse[order[j]] = j): the sets
     /// renamed in place, particle j's set the one order[j] had, each entry b now inverse[b] (same order, same tags).
-    /// `inverse` holds integers of any arithmetic type (System: reals in its step scratch).
-    template <class Index>
-    void relabel(const index_t* order, const Index* inverse) {
+    void relabel(const index_t* order, const list_index_t* inverse) {
         const std::size_t n = where_.size();
 #pragma omp parallel for schedule(static)
         for (std::size_t a = 0; a < n; ++a) {  // (each entry belongs to one particle's set)
             const Slot& s = where_[a];
             if (s.count == 0) continue;
             list_index_t* e = s.block->index.data() + s.first;
-            for (std::uint32_t k = 0; k < s.count; ++k) e[k] = static_cast<list_index_t>(inverse[e[k]]);
+            for (std::uint32_t k = 0; k < s.count; ++k) e[k] = inverse[e[k]];
         }
         // where_[j] = the old where_[order[j]], in place along the permutation's cycles (a bit per particle aside)
         std::vector<bool> done(n, false);
@@ -383,26 +381,36 @@ inline CsrList transpose(const CsrList& l) {
     return t;
 }
 
+/// A pair of extra_pairs(): `neighbour` belongs in the list of `row`.
+struct ExtraPair {
+    list_index_t row, neighbour;
+};
+/// Room that extra_pairs() may keep the pairs it finds in while it sorts them into their list, e.g. in the step's
+/// scratch: `size` pairs from `data` (none: the workspace's vectors hold them).
+struct PairRoom {
+    ExtraPair* data = nullptr;
+    std::size_t size = 0;
+};
+
 /// Scratch of extra_pairs() and symmetric_from_gather(), kept between calls so that a steady state allocates nothing.
 struct ListWorkspace {
-    std::vector<CacheLinePadded<std::vector<std::pair<list_index_t, list_index_t>>>> extras;  ///< per thread: (b, a)
+    std::vector<CacheLinePadded<std::vector<ExtraPair>>> extras;  ///< per thread: the pairs beyond its room
+    std::vector<std::size_t> in_room;                             ///< per thread: its pairs in the room
 };
 
 namespace detail {
-/// `list` (its storage reused) over n particles from the pairs (b, a) of the first `parts` vectors: row b holds the
-/// a of its pairs in the vectors' order (a counting sort).  Each row's offset serves as its cursor while it fills, so
-/// no array of cursors beside the list (8 bytes per particle) is needed: after the fill offset[b] is where row b + 1
-/// starts, and the offsets are shifted back by one row.
-template <class Pairs>
-void fill_by_rows(CsrList& list, index_t n, const std::vector<CacheLinePadded<Pairs>>& pairs, int parts) {
+/// `list` (its storage reused) over n particles from the pairs that for_each_pair(f) hands to f, in that order: each
+/// row holds the neighbours of its pairs in their order (a counting sort; for_each_pair is called twice).  Each row's
+/// offset serves as its cursor while it fills, so no array of cursors beside the list (8 bytes per particle) is
+/// needed: after the fill offset[b] is where row b + 1 starts, and the offsets are shifted back by one row.
+template <class ForEachPair>
+void fill_by_rows(CsrList& list, index_t n, ForEachPair&& for_each_pair) {
     list.offset.assign(static_cast<std::size_t>(n) + 1, 0);
-    for (int t = 0; t < parts; ++t)
-        for (const auto& e : pairs[static_cast<std::size_t>(t)].value)
-            ++list.offset[static_cast<std::size_t>(e.first) + 1];
+    for_each_pair([&](const ExtraPair& e) { ++list.offset[static_cast<std::size_t>(e.row) + 1]; });
     for (std::size_t a = 1; a < list.offset.size(); ++a) list.offset[a] += list.offset[a - 1];
     list.index.resize(list.offset.back());
-    for (int t = 0; t < parts; ++t)  // offset[b] is row b's cursor: afterwards, row b + 1's start
-        for (const auto& e : pairs[static_cast<std::size_t>(t)].value) list.index[list.offset[e.first]++] = e.second;
+    // offset[b] is row b's cursor: afterwards, row b + 1's start
+    for_each_pair([&](const ExtraPair& e) { list.index[list.offset[e.row]++] = e.neighbour; });
     for (std::size_t b = list.offset.size() - 1; b > 0; --b) list.offset[b] = list.offset[b - 1];
     list.offset[0] = 0;
 }
@@ -466,10 +474,13 @@ template <class Real>
 /// density pass tagged each pair with its quantised r^2/(R h_a)^2 (CsrAssembler::tagged), only h_b is gathered and
 /// the exact test (positions gathered) runs for the few pairs that the tag cannot decide.  Each thread handles a
 /// contiguous block of particles and the result is independent of the number of threads.  `g` is a CsrList or the
-/// density pass's CsrAssembler.
+/// density pass's CsrAssembler.  The pairs found wait in `room` (each thread an equal part of it), those beyond a
+/// thread's part in its vector of the workspace; given a room, the vectors' memory is given back afterwards (System
+/// lends its idle step scratch, so that the pairs take no memory of their own).
 template <class List, int Dim, class Real>
 void extra_pairs(const List& g, const Box<Dim, Real>& box, const Eigen::Array<Real, Eigen::Dynamic, Dim>& x,
-                 const Eigen::Array<Real, Eigen::Dynamic, 1>& h, Real R, CsrList& extra, ListWorkspace& ws) {
+                 const Eigen::Array<Real, Eigen::Dynamic, 1>& h, Real R, CsrList& extra, ListWorkspace& ws,
+                 PairRoom room = {}) {
     const index_t n = g.particles();
     Real L[Dim], half_L[Dim];
     box.image_periods(L, half_L);
@@ -491,9 +502,17 @@ void extra_pairs(const List& g, const Box<Dim, Real>& box, const Eigen::Array<Re
         {
             threads = nt;
             if (ws.extras.size() < static_cast<std::size_t>(nt)) ws.extras.resize(static_cast<std::size_t>(nt));
+            ws.in_room.assign(static_cast<std::size_t>(nt), 0);
         }
         auto& mine = ws.extras[static_cast<std::size_t>(tid)].value;
         mine.clear();
+        const std::size_t share = room.size / static_cast<std::size_t>(nt);
+        ExtraPair* const my_room = room.data + share * static_cast<std::size_t>(tid);
+        std::size_t in_room = 0;
+        auto keep = [&](list_index_t b, list_index_t a) {
+            if (in_room < share) my_room[in_room++] = ExtraPair{b, a};
+            else mine.push_back(ExtraPair{b, a});
+        };
         std::vector<std::uint8_t> outside;  // untagged lists: per neighbour, 1 when a lies outside b's own kernel
         const index_t lo = n * tid / nt, hi = n * (tid + 1) / nt;
         for (index_t a = lo; a < hi; ++a) {
@@ -520,7 +539,7 @@ void extra_pairs(const List& g, const Box<Dim, Real>& box, const Eigen::Array<Re
                                                                hb_all, bound, R);
                     for (; undecided != 0; undecided &= undecided - 1) {  // a few per cent of the pairs
                         const list_index_t b = nb[j + static_cast<std::size_t>(std::countr_zero(undecided))];
-                        if (outside_b(b)) mine.emplace_back(b, static_cast<list_index_t>(a));
+                        if (outside_b(b)) keep(b, static_cast<list_index_t>(a));
                     }
                 }
             } else {
@@ -529,33 +548,41 @@ void extra_pairs(const List& g, const Box<Dim, Real>& box, const Eigen::Array<Re
                 SPMHD_IVDEP
                 for (std::size_t j = 0; j < count; ++j) out[j] = outside_b(nb[j]) ? 1 : 0;
                 for (std::size_t j = 0; j < count; ++j)  // usually none
-                    if (out[j]) mine.emplace_back(nb[j], static_cast<list_index_t>(a));
+                    if (out[j]) keep(nb[j], static_cast<list_index_t>(a));
             }
         }
+        ws.in_room[static_cast<std::size_t>(tid)] = in_room;
     }
-    // in thread order, each thread's pairs in increasing a: extra(b) in increasing a
-    detail::fill_by_rows(extra, n, ws.extras, threads);
+    // in thread order, each thread's pairs in increasing a (its room, then its vector): extra(b) in increasing a
+    detail::fill_by_rows(extra, n, [&](auto&& f) {
+        for (std::size_t t = 0; t < static_cast<std::size_t>(threads); ++t) {
+            const ExtraPair* p = room.data + room.size / static_cast<std::size_t>(threads) * t;
+            for (std::size_t k = 0; k < ws.in_room[t]; ++k) f(p[k]);
+            for (const ExtraPair& e : ws.extras[t].value) f(e);
+        }
+    });
+    if (room.size > 0)
+        for (auto& v : ws.extras) std::vector<ExtraPair>().swap(v.value);
 }
 
-/// After the particles were permuted (as CsrAssembler::relabel: inverse[order[j]] = j, integers of any arithmetic
-/// type): extra_pairs()' list renamed, row inverse[b] the renamed row b, in increasing index, so that it is what
-/// extra_pairs() finds on the renamed gather list and positions (the same pairs and the same exact test), without the
-/// search: O(n + pairs), the pairs passing through the workspace's vectors, each filled up to the room it has (which
-/// extra_pairs() left for these pairs) before the next, so that none grows.
-template <class Index>
-void relabel_extra_pairs(CsrList& extra, const Index* inverse, ListWorkspace& ws) {
+/// After the particles were permuted (as CsrAssembler::relabel: inverse[order[j]] = j): extra_pairs()' list renamed,
+/// row inverse[b] the renamed row b, in increasing index, so that it is what extra_pairs() finds on the renamed gather
+/// list and positions (the same pairs and the same exact test), without the search: O(n + pairs).  The pairs wait in
+/// `room` where it holds them all (System: its idle step scratch), else in a vector of their own.
+inline void relabel_extra_pairs(CsrList& extra, const list_index_t* inverse, PairRoom room = {}) {
     const index_t n = extra.particles();
-    if (ws.extras.empty()) ws.extras.resize(1);
-    for (auto& v : ws.extras) v.value.clear();
-    std::size_t part = 0;
+    std::vector<ExtraPair> own;
+    if (room.size < extra.pairs()) {
+        own.resize(extra.pairs());
+        room = PairRoom{own.data(), own.size()};
+    }
+    std::size_t k = 0;
     for (index_t b = 0; b < n; ++b)
-        for (const list_index_t* c = extra.begin(b); c != extra.end(b); ++c) {
-            while (part + 1 < ws.extras.size() && ws.extras[part].value.size() == ws.extras[part].value.capacity())
-                ++part;
-            ws.extras[part].value.emplace_back(static_cast<list_index_t>(inverse[b]),
-                                               static_cast<list_index_t>(inverse[*c]));
-        }
-    detail::fill_by_rows(extra, n, ws.extras, static_cast<int>(ws.extras.size()));
+        for (const list_index_t* c = extra.begin(b); c != extra.end(b); ++c)
+            room.data[k++] = ExtraPair{inverse[b], inverse[*c]};
+    detail::fill_by_rows(extra, n, [&](auto&& f) {
+        for (std::size_t i = 0; i < k; ++i) f(room.data[i]);
+    });
     for (index_t b = 0; b < n; ++b)  // (a row holds a few pairs at most)
         std::sort(extra.index.begin() + static_cast<std::ptrdiff_t>(extra.offset[static_cast<std::size_t>(b)]),
                   extra.index.begin() + static_cast<std::ptrdiff_t>(extra.offset[static_cast<std::size_t>(b) + 1]));

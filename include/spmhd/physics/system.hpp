@@ -188,8 +188,11 @@ public:
     void compute_density_and_neighbours() {
         compute_density();
         detail::PhaseTimer timer(times_.neighbours);
+        // the pairs wait in the step's scratch, idle between the density pass and the force loop, as far as it holds
+        // them (it does, from the first force loop on: the records take 16-24 numbers per particle)
+        const std::size_t room = detail::step_scratch_room<neighbours::ExtraPair>();
         neighbours::extra_pairs(assembler_, box_, ps_.x, ps_.h, real_type(Phys::kernel_type::support), extra_,
-                                list_workspace_);
+                                list_workspace_, {detail::step_scratch<neighbours::ExtraPair>(room), room});
     }
 
     /// Density, equation of state, forces (and induction), timestep.  With nonideal::SuperTimestepping the force
@@ -451,26 +454,28 @@ public:
     /// extra pairs, renamed into increasing new index, are then summed in another order: round-off).  Between steps
     /// only (a stepper holds no per-particle state then).
     void reorder_particles() {
-        static_assert(std::numeric_limits<real_type>::digits >= std::numeric_limits<neighbours::list_index_t>::digits,
-                      "spmhd::System::reorder_particles: the step scratch holds particle indices as real_type");
+        using neighbours::list_index_t;
         const auto n = static_cast<std::size_t>(ps_.size());
         const index_t* order = tree_.order();  // (read until relabel_in_order, last)
-        // The step's scratch, idle between steps, holds a column for the permutation and the inverse permutation (as
-        // reals, exact), so that reordering needs no memory beyond the step's own.
-        real_type* const column = detail::step_scratch<real_type>(2 * n);
-        real_type* const inverse = column + n;
+        // Each array below lies in the step's scratch, idle between steps, so that reordering needs no memory beyond
+        // the step's own: first the permutation's column,
+        ps_.permute(order, detail::step_scratch<real_type>(n));
+        {  // then the original indices' new order (in the lists' own index type: fits, the lists' own check),
+            list_index_t* const renamed = detail::step_scratch<list_index_t>(n);
 #pragma omp parallel for schedule(static)
-        for (std::size_t j = 0; j < n; ++j) inverse[static_cast<std::size_t>(order[j])] = real_type(j);
-        ps_.permute(order, column);
+            for (std::size_t j = 0; j < n; ++j)
+                renamed[j] = static_cast<list_index_t>(
+                    original_.empty() ? order[j] : index_t(original_[static_cast<std::size_t>(order[j])]));
+            original_.assign(renamed, renamed + n);
+        }
+        // then the inverse permutation and room for the extra pairs
+        const auto arrays = detail::step_scratch<list_index_t, neighbours::ExtraPair>(n, extra_.pairs());
+        list_index_t* const inverse = arrays.first;
 #pragma omp parallel for schedule(static)
-        for (std::size_t j = 0; j < n; ++j)
-            column[j] = real_type(original_.empty() ? order[j] : index_t(original_[static_cast<std::size_t>(order[j])]));
-        original_.resize(n);  // (the lists' own index type: fits, the lists' own check)
-#pragma omp parallel for schedule(static)
-        for (std::size_t j = 0; j < n; ++j) original_[j] = static_cast<neighbours::list_index_t>(column[j]);
+        for (std::size_t j = 0; j < n; ++j) inverse[static_cast<std::size_t>(order[j])] = static_cast<list_index_t>(j);
         assembler_.relabel(order, inverse);
         // the extra pairs renamed, each row in increasing new index: what extra_pairs() would find again, bitwise
-        neighbours::relabel_extra_pairs(extra_, inverse, list_workspace_);
+        neighbours::relabel_extra_pairs(extra_, inverse, {arrays.second, extra_.pairs()});
         tree_.relabel_in_order();
     }
     /// The index particle a had when the System was constructed (a, until the particles are first reordered).

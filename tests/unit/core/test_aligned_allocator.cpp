@@ -52,3 +52,19 @@ TEST_CASE("step_scratch: the pointer starts on a cache line and the array keeps 
         q[n - 1] = 1.0f;
     }
 }
+
+TEST_CASE("step_scratch: two arrays of different types, each on a cache line, one after the other",
+          "[core][aligned_allocator]") {
+    for (std::size_t n : {1u, 5u, 64u, 1000u, 123457u}) {
+        const auto [a, b] = spmhd::detail::step_scratch<std::uint32_t, double>(n, n + 3);
+        REQUIRE(on_line(a));
+        REQUIRE(on_line(b));
+        REQUIRE(reinterpret_cast<const char*>(b) >= reinterpret_cast<const char*>(a + n));  // no overlap
+        for (std::size_t i = 0; i < n; ++i) a[i] = std::uint32_t(i);
+        for (std::size_t i = 0; i < n + 3; ++i) b[i] = -double(i);
+        REQUIRE(a[n - 1] == std::uint32_t(n - 1));
+        REQUIRE(b[n + 2] == -double(n + 2));
+        // the room now held, in either type, covers what was asked
+        REQUIRE(spmhd::detail::step_scratch_room<double>() >= n / 2 + n + 3);
+    }
+}

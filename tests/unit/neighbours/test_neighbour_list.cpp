@@ -254,13 +254,14 @@ TEST_CASE("extra pairs renamed after a permutation are those extra_pairs finds o
     spmhd::neighbours::ListWorkspace ws;
     spmhd::neighbours::extra_pairs(g, c.box, c.x, c.h, R, extra, ws);
     REQUIRE(extra.pairs() > 100);
-    // a random permutation: particle j becomes the one order[j] was (inverse as reals, as System keeps it)
+    // a random permutation: particle j becomes the one order[j] was
     const spmhd::index_t n = g.particles();
     std::vector<spmhd::index_t> order(static_cast<std::size_t>(n));
     for (spmhd::index_t j = 0; j < n; ++j) order[std::size_t(j)] = j;
     std::shuffle(order.begin(), order.end(), std::mt19937_64(29u));
-    std::vector<double> inverse(order.size());
-    for (std::size_t j = 0; j < order.size(); ++j) inverse[std::size_t(order[j])] = double(j);
+    std::vector<spmhd::neighbours::list_index_t> inverse(order.size());
+    for (std::size_t j = 0; j < order.size(); ++j)
+        inverse[std::size_t(order[j])] = static_cast<spmhd::neighbours::list_index_t>(j);
     auto permuted = c;
     spmhd::neighbours::CsrList renamed;  // the gather list renamed: row j the row order[j] had, entries inverse[b]
     for (spmhd::index_t j = 0; j < n; ++j) {
@@ -268,12 +269,45 @@ TEST_CASE("extra pairs renamed after a permutation are those extra_pairs finds o
         permuted.x.row(j) = c.x.row(from);
         permuted.h[j] = c.h[from];
         for (auto it = g.begin(from); it != g.end(from); ++it)
-            renamed.index.push_back(static_cast<spmhd::neighbours::list_index_t>(inverse[*it]));
+            renamed.index.push_back(inverse[*it]);
         renamed.offset.push_back(renamed.index.size());
     }
     spmhd::neighbours::CsrList found;
     spmhd::neighbours::extra_pairs(renamed, permuted.box, permuted.x, permuted.h, R, found, ws);
-    spmhd::neighbours::relabel_extra_pairs(extra, inverse.data(), ws);
+    SECTION("the pairs in a room of their own") { spmhd::neighbours::relabel_extra_pairs(extra, inverse.data()); }
+    SECTION("the pairs in the caller's room") {
+        std::vector<spmhd::neighbours::ExtraPair> room(extra.pairs());
+        spmhd::neighbours::relabel_extra_pairs(extra, inverse.data(), {room.data(), room.size()});
+    }
     CHECK(extra.offset == found.offset);
     CHECK(extra.index == found.index);  // each row in increasing new index, as extra_pairs orders them
+}
+
+TEST_CASE("extra_pairs finds the same list whether its pairs wait in a room, partly in one or in its vectors",
+          "[neighbours]") {
+    const auto c = make_cloud<3>(1500, true, true, 13u);
+    const double R = 2.0;
+    const auto g = spmhd::neighbours::brute_force(c.box, c.x, c.h, R, spmhd::neighbours::gather);
+    spmhd::neighbours::ListWorkspace ws;
+    spmhd::neighbours::CsrList plain;
+    spmhd::neighbours::extra_pairs(g, c.box, c.x, c.h, R, plain, ws);
+    REQUIRE(plain.pairs() > 100);
+    // the symmetric list's definition: extra(a) = {c : a in gather(c), c not in gather(a)}, in increasing c
+    const auto s = spmhd::neighbours::brute_force(c.box, c.x, c.h, R, spmhd::neighbours::symmetric);
+    std::size_t wrong = 0;
+    for (spmhd::index_t a = 0; a < g.particles(); ++a) {
+        std::set<spmhd::index_t> mine(g.begin(a), g.end(a)), all(s.begin(a), s.end(a));
+        mine.insert(plain.begin(a), plain.end(a));
+        if (mine != all || mine.size() != g.count(a) + plain.count(a) || !std::is_sorted(plain.begin(a), plain.end(a)))
+            ++wrong;
+    }
+    CHECK(wrong == 0);
+    for (std::size_t size : {plain.pairs() + 7, plain.pairs() / 3, std::size_t(1)}) {
+        std::vector<spmhd::neighbours::ExtraPair> room(size);
+        spmhd::neighbours::CsrList with_room;
+        spmhd::neighbours::extra_pairs(g, c.box, c.x, c.h, R, with_room, ws, {room.data(), room.size()});
+        CHECK(with_room.offset == plain.offset);
+        CHECK(with_room.index == plain.index);
+        for (const auto& v : ws.extras) CHECK(v.value.capacity() == 0);  // given back
+    }
 }
