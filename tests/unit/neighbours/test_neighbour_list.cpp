@@ -245,14 +245,26 @@ TEST_CASE("tag_undecided flags exactly the neighbours whose tag cannot place a i
     CHECK(flagged < total - total / 10);
 }
 
+namespace {
+/// A clustered 3D cloud (1000:1: many pairs that only the wider kernel reaches, R = 2), its gather list (brute force)
+/// and its extra pairs.
+struct ExtraCase {
+    Cloud<3> c;
+    spmhd::neighbours::CsrList g, extra;
+};
+ExtraCase extra_case(unsigned seed, spmhd::neighbours::ListWorkspace& ws) {
+    ExtraCase e{make_cloud<3>(1500, true, true, seed), {}, {}};
+    e.g = spmhd::neighbours::brute_force(e.c.box, e.c.x, e.c.h, 2.0, spmhd::neighbours::gather);
+    spmhd::neighbours::extra_pairs(e.g, e.c.box, e.c.x, e.c.h, 2.0, e.extra, ws);
+    return e;
+}
+}  // namespace
+
 TEST_CASE("extra pairs renamed after a permutation are those extra_pairs finds on the permuted particles",
           "[neighbours]") {
-    const auto c = make_cloud<3>(1500, true, true, 11u);  // 1000:1: many pairs that only the wider kernel reaches
     const double R = 2.0;
-    const auto g = spmhd::neighbours::brute_force(c.box, c.x, c.h, R, spmhd::neighbours::gather);
-    spmhd::neighbours::CsrList extra;
     spmhd::neighbours::ListWorkspace ws;
-    spmhd::neighbours::extra_pairs(g, c.box, c.x, c.h, R, extra, ws);
+    auto [c, g, extra] = extra_case(11u, ws);
     REQUIRE(extra.pairs() > 100);
     // a random permutation: particle j becomes the one order[j] was
     const spmhd::index_t n = g.particles();
@@ -285,12 +297,9 @@ TEST_CASE("extra pairs renamed after a permutation are those extra_pairs finds o
 
 TEST_CASE("extra_pairs finds the same list whether its pairs wait in a room, partly in one or in its vectors",
           "[neighbours]") {
-    const auto c = make_cloud<3>(1500, true, true, 13u);
     const double R = 2.0;
-    const auto g = spmhd::neighbours::brute_force(c.box, c.x, c.h, R, spmhd::neighbours::gather);
     spmhd::neighbours::ListWorkspace ws;
-    spmhd::neighbours::CsrList plain;
-    spmhd::neighbours::extra_pairs(g, c.box, c.x, c.h, R, plain, ws);
+    const auto [c, g, plain] = extra_case(13u, ws);
     REQUIRE(plain.pairs() > 100);
     // the symmetric list's definition: extra(a) = {c : a in gather(c), c not in gather(a)}, in increasing c
     const auto s = spmhd::neighbours::brute_force(c.box, c.x, c.h, R, spmhd::neighbours::symmetric);
