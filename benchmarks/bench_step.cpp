@@ -43,7 +43,6 @@ void BM_step(benchmark::State& state, Layout layout, double flops) {
     // (per iteration: reorder_interval steps' particles and pairs; the flop count is per pair)
     bench::set_counters(state, n * bench::reorder_interval, pairs * bench::reorder_interval,
                         flops + bench::flops_density_pair * double(f.sys.density_stats().neighbour_sum) / pairs);
-    state.counters["neighbours"] = benchmark::Counter(pairs / n);
     state.counters["h_iterations"] = benchmark::Counter(double(f.sys.density_stats().total_iterations) / n);
     const auto& t = f.sys.phase_times();
     const double per = 1e9 / (double(steps) * n);  // ns per particle per step
