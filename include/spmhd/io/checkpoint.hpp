@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
-// Checkpoints for bit-exact restarts: a snapshot (so that yt and h5py open it too) plus /Checkpoint, which holds
-// every ParticleData array verbatim (evolved, derived and switch fields alike), the time-step state of the System
-// and named run counters (stepper force-evaluation counts, output numbers, ...).
+// Checkpoints for bit-exact restarts: a snapshot (so that yt and h5py open it too; its ParticleIDs give each
+// particle's original index, which reordering permutes) plus /Checkpoint, which holds every ParticleData array
+// verbatim (evolved, derived and switch fields alike), the time-step state of the System and named run counters
+// (stepper force-evaluation counts, output numbers, ...).
 // Restoring overwrites a System built from the same parameters with that state, and computes nothing: the next
 // step starts from exactly the stored rates and timestep, so a restarted run repeats the uninterrupted one bit for
 // bit (same binary; results do not depend on the thread count).
@@ -47,6 +48,9 @@ struct Checkpoint {
     CheckpointState state;
     std::map<std::string, std::string> parameters;  ///< /Parameters (the run configuration)
     std::string physics;                            ///< /Code/Physics: the composed type
+    /// Each particle's index at the System's construction (/PartType0/ParticleIDs - 1), which a run that reorders
+    /// its particles (System::set_reorder_interval) has permuted.
+    std::vector<index_t> original_index;
 };
 
 /// Write sys and `state` to `path` (atomically, as write_snapshot).
@@ -118,6 +122,23 @@ Checkpoint<Dim, VDim> read_checkpoint(const std::string& path) {
         for (Eigen::Index i = 0; i < n; ++i)
             for (Eigen::Index j = 0; j < arr.cols(); ++j) arr(i, j) = a(std::size_t(i), std::size_t(j));
     });
+    {  // the particles' ids: 1 .. n, each once
+        auto pt = h5::open_group(file.id(), "PartType0", path);
+        const auto ids = h5::read_dataset<std::uint64_t>(pt.id(), "ParticleIDs", where, {fixed.rows, 1});
+        std::vector<bool> seen(fixed.rows, false);
+        ck.original_index.resize(fixed.rows);
+        for (std::size_t i = 0; i < fixed.rows; ++i) {
+            const std::uint64_t id = ids.values[i];
+            if (id < 1 || id > fixed.rows || seen[id - 1])
+                throw h5::Error("spmhd::io: " + where + ": /PartType0/ParticleIDs holds " + std::to_string(id) +
+                                " for particle " + std::to_string(i) +
+                                (id < 1 || id > fixed.rows ? ", outside 1 .. " + std::to_string(fixed.rows)
+                                                           : std::string(", a second time")) +
+                                " (the ids of a checkpoint are 1 .. N, each once)");
+            seen[id - 1] = true;
+            ck.original_index[i] = index_t(id - 1);
+        }
+    }
     if (h5::exists(file.id(), "Parameters")) {
         auto pg = h5::open_group(file.id(), "Parameters", path);
         for (const auto& k : h5::attribute_names(pg.id()))
@@ -141,6 +162,7 @@ void restore(Sys& sys, const Checkpoint<Sys::dim, Sys::vdim>& ck, const std::str
     if constexpr (!Sys::physics_type::nonideal) sys.particles().release_nonideal_fields();  // as System's constructor
     if constexpr (!Sys::physics_type::euler_potentials) sys.particles().release_euler_potentials();
     sys.restore_step_state({ck.state.time, ck.state.timestep, ck.state.parabolic_timestep, long(ck.state.steps)});
+    if (!ck.original_index.empty()) sys.restore_original_indices(ck.original_index);
 }
 
 }  // namespace spmhd::io

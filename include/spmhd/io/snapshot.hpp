@@ -10,6 +10,7 @@
 // The file is written under a temporary name and renamed, so a crash never leaves a half-written snapshot.
 #pragma once
 
+#include "spmhd/core/types.hpp"
 #include "spmhd/divb/policies.hpp"
 #include "spmhd/io/hdf5.hpp"
 #include "spmhd/io/type_name.hpp"
@@ -192,9 +193,11 @@ void write_snapshot_groups(hid_t file, const Sys& sys, const RunInfo& info) {
     write_field(g.id(), "Masses", ps.m, 1, u, dm::mass, "Masses");
     {
         std::vector<std::uint64_t> ids(n);
-        for (std::uint64_t i = 0; i < n; ++i) ids[i] = i + 1;
+        for (std::uint64_t i = 0; i < n; ++i) ids[i] = std::uint64_t(sys.original_index(index_t(i))) + 1;
         const auto set = h5::write_dataset(g.id(), "ParticleIDs", ids.data(), n, 1);
-        unit_attributes(set.id(), u, dm::none, "Particle index + 1 (the order of the particle arrays)");
+        unit_attributes(set.id(), u, dm::none,
+                        "Particle index at the System's construction + 1: the same particle in every snapshot of a "
+                        "run, whatever order reordering (System::set_reorder_interval) gave the arrays");
     }
     write_field(g.id(), "Density", ps.rho, 1, u, dm::density(dim), "SPH density sum_b m_b W(r_ab, h_a)");
     write_field(g.id(), "InternalEnergy", ps.u, 1, u, dm::specific_energy, "Specific internal energy");

@@ -482,6 +482,33 @@ public:
     index_t original_index(index_t a) const noexcept {
         return original_.empty() ? a : index_t(original_[static_cast<std::size_t>(a)]);
     }
+    /// Set every particle's original_index(), e.g. those of a checkpointed run that had reordered its particles
+    /// (io::restore): original[a] for particle a, a permutation of 0 .. n-1.  Throws std::invalid_argument naming
+    /// the first entry that is out of range or repeated, or a wrong length.
+    void restore_original_indices(const std::vector<index_t>& original) {
+        const std::size_t n = static_cast<std::size_t>(ps_.size());
+        if (original.size() != n)
+            throw std::invalid_argument(detail::cat("spmhd::System::restore_original_indices: ", original.size(),
+                                                    " original indices for ", n, " particles"));
+        std::vector<bool> seen(n, false);
+        bool identity = true;
+        for (std::size_t a = 0; a < n; ++a) {
+            const index_t o = original[a];
+            if (o < 0 || static_cast<std::size_t>(o) >= n || seen[static_cast<std::size_t>(o)])
+                throw std::invalid_argument(detail::cat(
+                    "spmhd::System::restore_original_indices: the original index ", o, " of particle ", a,
+                    o < 0 || static_cast<std::size_t>(o) >= n ? detail::cat(" is outside 0 .. ", n - 1)
+                                                              : std::string(" is given twice (not a permutation)")));
+            seen[static_cast<std::size_t>(o)] = true;
+            identity = identity && o == index_t(a);
+        }
+        if (identity) {
+            original_.clear();
+            return;
+        }
+        original_.assign(original.size(), 0);
+        for (std::size_t a = 0; a < n; ++a) original_[a] = static_cast<neighbours::list_index_t>(original[a]);
+    }
 
     /// Throws PhysicsError naming the first particle with a negative or non-finite u, or non-finite x or v.
     void check_state() const {

@@ -1,13 +1,15 @@
 // SPDX-License-Identifier: MIT
 // Checkpoints: every ParticleData array and the time-step state come back bit for bit, and a run continued from a
-// checkpoint repeats the uninterrupted run exactly (hydro with a switch, MHD with cleaning, super-timestepping);
-// checkpoints of another run, snapshots and truncated files are refused by name.
+// checkpoint repeats the uninterrupted run exactly (hydro with a switch, MHD with cleaning, super-timestepping, and
+// a 2D run that reorders its particles, whose original indices the ParticleIDs carry); checkpoints of another run,
+// snapshots, truncated files and ids that are not 1 .. N are refused by name.
 #include <catch2/catch.hpp>
 
 #include <spmhd/io/checkpoint.hpp>
 #include <spmhd/spmhd.hpp>
 
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -24,6 +26,8 @@ using BrioWu = spmhd::MHD<1, spmhd::kernel::CubicSpline, spmhd::eos::IdealGas, s
                           spmhd::dissipation::Conductivity, spmhd::dissipation::Resistivity<>>;
 using OhmicSts = spmhd::MHD<1, spmhd::kernel::QuinticSpline, spmhd::eos::IdealGas, spmhd::nonideal::Ohmic<>,
                             spmhd::nonideal::SuperTimestepping>;
+using Sod2 = spmhd::Hydro<2, spmhd::kernel::CubicSpline, spmhd::eos::IdealGas,
+                          spmhd::dissipation::Viscosity<spmhd::switches::CullenDehnen>, spmhd::dissipation::Conductivity>;
 
 std::string scratch(const std::string& name) {
     fs::create_directories("io_scratch/checkpoint");  // one directory per test executable (ctest -j)
@@ -54,8 +58,18 @@ spmhd::io::CheckpointState state_of(const Sys& sys) {
     return {double(s.time), double(s.timestep), double(s.parabolic_timestep), s.steps, {}};
 }
 
+/// Every particle's original_index() in two Systems is the same.
+template <class Sys>
+void require_same_original_indices(const Sys& a, const Sys& b) {
+    REQUIRE(a.particles().size() == b.particles().size());
+    spmhd::index_t differ = 0;
+    for (spmhd::index_t i = 0; i < a.particles().size(); ++i) differ += a.original_index(i) != b.original_index(i);
+    CHECK(differ == 0);
+}
+
 /// Runs `make()` for 2n steps, and for n steps + checkpoint + restore into a fresh make() + n steps; the two final
-/// states must agree bit for bit.
+/// states must agree bit for bit, and so must the particles' original indices (permuted where the run reorders its
+/// particles), which the checkpoint's ParticleIDs carry.
 template <class Stepper, class Make>
 void check_continuation(Make make, int n, const std::string& file) {
     auto straight = make();
@@ -71,6 +85,15 @@ void check_continuation(Make make, int n, const std::string& file) {
     const auto ck = spmhd::io::read_checkpoint<decltype(resumed)::dim, decltype(resumed)::vdim>(path);
     spmhd::io::restore(resumed, ck, path);
     require_identical(resumed.particles(), first.particles());
+    require_same_original_indices(resumed, first);
+    {
+        const auto snap = spmhd::io::read_snapshot(path);
+        const auto& ids = snap.field("ParticleIDs");
+        spmhd::index_t wrong = 0;
+        for (spmhd::index_t a = 0; a < first.particles().size(); ++a)
+            wrong += ids.values[std::size_t(a)] != double(first.original_index(a) + 1);
+        CHECK(wrong == 0);
+    }
     if constexpr (!decltype(first)::physics_type::nonideal) {  // the fields such a solver never reads stay released
         CHECK(first.particles().J.rows() == 0);
         CHECK(resumed.particles().D.rows() == 0);
@@ -90,6 +113,7 @@ void check_continuation(Make make, int n, const std::string& file) {
     Stepper s3;
     for (int i = 0; i < n; ++i) s3.step(resumed);
     require_identical(resumed.particles(), straight.particles());
+    require_same_original_indices(resumed, straight);
     CHECK(resumed.time() == straight.time());
     CHECK(resumed.steps() == straight.steps());
     CHECK(resumed.time() > 0);
@@ -123,6 +147,17 @@ TEST_CASE("checkpoint: a continued run repeats the uninterrupted one bit for bit
             for (spmhd::index_t a = 0; a < ps.size(); ++a) ps.B(a, 1) = 0.1 * std::sin(2 * std::numbers::pi * ps.x(a, 0));
             return spmhd::System<OhmicSts>(phys, spmhd::Box<1>::fully_periodic(spmhd::Vec<1>::Zero(), spmhd::Vec<1>::Ones()), ps);
         }, 5, "ohmic.h5");
+    }
+    SECTION("2D hydro reordered along the Morton curve every 3 steps (original indices in ParticleIDs)") {
+        check_continuation<spmhd::Leapfrog>([] {
+            Sod2 phys;
+            phys.eos.gamma = 1.4;
+            auto params = spmhd::setup::sod(32);
+            params.n_transverse = 16;
+            auto sys = spmhd::setup::shock_tube(phys, params);
+            sys.set_reorder_interval(3);
+            return sys;
+        }, 7, "sod2_reordered.h5");
     }
 }
 
@@ -160,6 +195,22 @@ TEST_CASE("checkpoint: counters, refusals of other runs, snapshots and truncated
         const std::string snap = scratch("plain.hdf5");
         spmhd::io::write_snapshot(snap, sys);
         CHECK_THROWS_WITH((spmhd::io::read_checkpoint<1, 1>(snap)), Catch::Contains("not a checkpoint"));
+    }
+    SECTION("ParticleIDs that are not 1 .. N, each once") {
+        const std::string bad = scratch("repeated_ids.h5");
+        spmhd::io::write_checkpoint(bad, sys, st);
+        {
+            spmhd::io::h5::Handle f{H5Fopen(bad.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose, "open"};
+            spmhd::io::h5::Handle g{H5Gopen2(f.id(), "PartType0", H5P_DEFAULT), H5Gclose, "group"};
+            REQUIRE(H5Ldelete(g.id(), "ParticleIDs", H5P_DEFAULT) >= 0);
+            std::vector<std::uint64_t> ids(std::size_t(sys.particles().size()));
+            for (std::size_t i = 0; i < ids.size(); ++i) ids[i] = i + 1;
+            ids[4] = 2;
+            spmhd::io::h5::write_dataset(g.id(), "ParticleIDs", ids.data(), ids.size(), 1);
+        }
+        CHECK_THROWS_WITH((spmhd::io::read_checkpoint<1, 1>(bad)),
+                          Catch::Contains("ParticleIDs") && Catch::Contains("particle 4") &&
+                              Catch::Contains("a second time"));
     }
     SECTION("truncated") {
         std::ifstream in(path, std::ios::binary);

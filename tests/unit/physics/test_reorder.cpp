@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <set>
+#include <string>
 #include <vector>
 
 namespace {
@@ -115,4 +116,29 @@ TEST_CASE("a negative reorder interval is refused, naming it", "[physics][reorde
     CHECK_THROWS_WITH(sys.set_reorder_interval(-3), Catch::Contains("-3") && Catch::Contains("negative"));
     CHECK(sys.reorder_interval() == 0);
     CHECK(sys.original_index(7) == 7);  // not reordered
+}
+
+TEST_CASE("original indices restored into a System: a permutation, else refused by name", "[physics][reorder]") {
+    auto sys = vortex();
+    const auto n = sys.particles().size();
+    std::vector<spmhd::index_t> reversed(static_cast<std::size_t>(n));
+    for (spmhd::index_t a = 0; a < n; ++a) reversed[std::size_t(a)] = n - 1 - a;
+    sys.restore_original_indices(reversed);
+    CHECK(sys.original_index(0) == n - 1);
+    CHECK(sys.original_index(n - 1) == 0);
+
+    auto bad = reversed;
+    bad[5] = bad[9];
+    CHECK_THROWS_WITH(sys.restore_original_indices(bad), Catch::Contains("particle 9") && Catch::Contains("twice"));
+    bad = reversed;
+    bad[3] = n;
+    CHECK_THROWS_WITH(sys.restore_original_indices(bad), Catch::Contains("particle 3") && Catch::Contains("outside"));
+    bad.pop_back();
+    CHECK_THROWS_WITH(sys.restore_original_indices(bad), Catch::Contains("for " + std::to_string(n) + " particles"));
+    CHECK(sys.original_index(0) == n - 1);  // unchanged by the refusals
+
+    std::vector<spmhd::index_t> identity(static_cast<std::size_t>(n));
+    for (spmhd::index_t a = 0; a < n; ++a) identity[std::size_t(a)] = a;
+    sys.restore_original_indices(identity);
+    CHECK(sys.original_index(7) == 7);
 }
