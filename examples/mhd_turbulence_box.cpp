@@ -58,7 +58,7 @@ void run(const cli::Parser& args) {
     }
     if (args.str("order") == "morton") spmhd::setup::sort_along_morton_curve(ps, box);  // neighbours close in memory
     spmhd::System<Physics> sys(phys, box, std::move(ps));
-    sys.set_reorder_interval(static_cast<int>(args.integer("reorder", 0, 1000000)));  // (final.csv: in that order)
+    sys.set_reorder_interval(static_cast<int>(args.integer("reorder", 0, 1000000)));  // (final.csv: set-up order)
     const std::string dir = cli::prepare_output(args.str("out"));
     sys.reset_phase_times();
     const auto wall0 = std::chrono::steady_clock::now();

@@ -24,7 +24,9 @@ inline std::ofstream open(const std::string& path) {
 }  // namespace detail
 
 /// Write every free particle: x [y z] vx [vy vz] rho u P h m alpha divv, then any extra columns
-/// given as (name, per-particle values).
+/// given as (name, per-particle values, indexed by the particles' present index).  The rows are in the order of
+/// the particles' original_index (the set-up's order, where a run has reordered its particles: so that files of
+/// runs with and without reordering match row by row).
 template <class Sys>
 void write_particles(const std::string& path, const Sys& sys,
                      const std::vector<std::pair<std::string, std::vector<double>>>& extra = {}) {
@@ -45,7 +47,9 @@ void write_particles(const std::string& path, const Sys& sys,
     }
     for (const auto& [name, col] : extra) f << ',' << name;
     f << '\n';
-    for (index_t a = 0; a < ps.size(); ++a) {
+    std::vector<index_t> by_original(static_cast<std::size_t>(ps.size()));  // row r: the particle set up r-th
+    for (index_t a = 0; a < ps.size(); ++a) by_original[static_cast<std::size_t>(sys.original_index(a))] = a;
+    for (const index_t a : by_original) {
         if (ps.is_fixed(a)) continue;
         for (int k = 0; k < Sys::dim; ++k) f << ps.x(a, k) << ',';
         for (int k = 0; k < Sys::vdim; ++k) f << ps.v(a, k) << ',';
