@@ -10,7 +10,8 @@
 # time is robust to time-slicing by other jobs on a shared machine; with more threads the benchmark's CPU time
 # covers only the main thread, so it is not shown).
 #
-# Environment: BUILD_DIR (default build-bench), SPMHD_PROBE_DIR (default ../shared/probe from the repository
+# Environment: BUILD_DIR (default build-bench; a new one is configured with the benchmarks only, an existing one
+#   keeps its tests and examples), SPMHD_PROBE_DIR (default ../shared/probe from the repository
 #   root), THREADS (default "1"; e.g. "1 2"), REPS (default 5), MIN_TIME (default 0.2, seconds),
 #   BENCHES (default "bench_step bench_density bench_force bench_neighbours"), FILTER (default '/64/'),
 #   CXX (compiler for the benchmarks; the probe always uses g++).
@@ -31,7 +32,10 @@ if [ ! -f "$probe_dir/pairkernel.cpp" ]; then
     exit 1
 fi
 
-configure=(cmake -S . -B "$build_dir" -DSPMHD_BUILD_TESTS=OFF -DSPMHD_BUILD_EXAMPLES=OFF -DSPMHD_BUILD_BENCHMARKS=ON)
+configure=(cmake -S . -B "$build_dir" -DSPMHD_BUILD_BENCHMARKS=ON)
+if [ ! -f "$build_dir/CMakeCache.txt" ]; then  # a new build: benchmarks only (an existing one keeps its tests)
+    configure+=(-DSPMHD_BUILD_TESTS=OFF -DSPMHD_BUILD_EXAMPLES=OFF)
+fi
 if [ -n "${CXX:-}" ]; then
     configure+=("-DCMAKE_CXX_COMPILER=$CXX")
 fi
