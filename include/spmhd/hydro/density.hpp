@@ -285,8 +285,8 @@ void keep_within(const Box<Dim, Real>& box, const Candidates<Dim, Real>& from, c
 ///
 /// `grid` is the neighbours::Tree of the current positions; its groups (single leaves or runs of sibling leaves) are
 /// the groups here, and its clusters (subtrees of a few groups) the units of work of the threads.
-/// Work is done per group: the candidates of all the group's particles (within 1.02 R h_max of its
-/// bounding box) are collected once into contiguous arrays; each particle keeps those within 1.02 R h of itself (a
+/// Work is done per group: the candidates of all the group's particles (within 1.005 R h_max of its
+/// bounding box) are collected once into contiguous arrays; each particle keeps those within 1.005 R h of itself (a
 /// compaction, so that its passes do not depend on the group's shape) and iterates on its own over them, so a
 /// converged particle costs nothing more.  A cluster of several groups walks the tree once, for the candidates
 /// of its own bounding box, and each group takes its candidates from those (the same particles in the same order).
@@ -332,11 +332,14 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
             Vec<Dim, Real> lo, hi;
             Real radius;  // of the candidates: margin R h_max (at most half the periodic box)
         };
-        // The candidates reach margin R h: room for h to grow in the iteration without a new compaction (1.06 times
+        // The candidates reach margin R h: room for h to grow in the iteration without a new compaction (1.015 times
         // the kernel's volume).  The h predicted by the drift converges in one pass (1.00 iterations per particle in a
         // long run of the benchmark's flow), so a small margin is enough: 1.02 instead of 1.1 took the density phase
-        // from 728 to 688 ns per particle at 64^3 (mhd_turbulence_box --tend 0.12, 1 thread), with as few compactions.
-        constexpr Real margin = Real(1.02);
+        // from 728 to 688 ns per particle at 64^3 (mhd_turbulence_box --tend 0.12, 1 thread), with as few
+        // compactions, and 1.005 instead of 1.02 took 2-3.5% more off it (scripts/ab-step.sh, 64^3: 0.964, 0.981 and
+        // 0.967; 1000:1 0.975; 32^3 0.973; an identical pair 0.999).  At 1.0 nearly every particle compacts again for
+        // its gather list at the converged h (1.43).
+        constexpr Real margin = Real(1.005);
         auto bounds = [&](std::size_t first, std::size_t last) {  // of the particles in slots [first, last)
             Bounds b{Vec<Dim, Real>::Constant(std::numeric_limits<Real>::max()),
                      Vec<Dim, Real>::Constant(std::numeric_limits<Real>::lowest()), Real(0)};

@@ -34,7 +34,7 @@ public:
     static constexpr int bits = Dim == 1 ? 60 : Dim == 2 ? 30 : 20;  ///< key bits per direction
 
     /// The most particles in a leaf unless told: 12.  The density pass's groups (leaves, or runs of small sibling
-    /// leaves) are then ~8 particles, whose candidates (within 1.02 R h_max of the group's box) each member scans once
+    /// leaves) are then ~8 particles, whose candidates (within 1.005 R h_max of the group's box) each member scans once
     /// (hydro::compute_density).  Particles a flow has disordered fill a leaf's box less evenly than a lattice does:
     /// after 40 steps of the benchmark's flow at 64^3, groups of 10.6 particles from leaves of up to 16 spanned 1.5 h
     /// and gave each member 232 candidates; leaves of up to 12 give groups of 8.0 spanning 1.25 h and 185 candidates.
