@@ -9,6 +9,7 @@
 #pragma once
 
 #include "spmhd/core/particles.hpp"
+#include "spmhd/core/permutation.hpp"
 #include "spmhd/io/snapshot.hpp"
 
 #include <cstdint>
@@ -125,19 +126,17 @@ Checkpoint<Dim, VDim> read_checkpoint(const std::string& path) {
     {  // the particles' ids: 1 .. n, each once
         auto pt = h5::open_group(file.id(), "PartType0", path);
         const auto ids = h5::read_dataset<std::uint64_t>(pt.id(), "ParticleIDs", where, {fixed.rows, 1});
-        std::vector<bool> seen(fixed.rows, false);
-        ck.original_index.resize(fixed.rows);
-        for (std::size_t i = 0; i < fixed.rows; ++i) {
+        if (const std::size_t i = first_not_in_permutation(ids.values.data(), fixed.rows, std::uint64_t(1));
+            i < fixed.rows) {
             const std::uint64_t id = ids.values[i];
-            if (id < 1 || id > fixed.rows || seen[id - 1])
-                throw h5::Error("spmhd::io: " + where + ": /PartType0/ParticleIDs holds " + std::to_string(id) +
-                                " for particle " + std::to_string(i) +
-                                (id < 1 || id > fixed.rows ? ", outside 1 .. " + std::to_string(fixed.rows)
-                                                           : std::string(", a second time")) +
-                                " (the ids of a checkpoint are 1 .. N, each once)");
-            seen[id - 1] = true;
-            ck.original_index[i] = index_t(id - 1);
+            throw h5::Error("spmhd::io: " + where + ": /PartType0/ParticleIDs holds " + std::to_string(id) +
+                            " for particle " + std::to_string(i) +
+                            (id < 1 || id > fixed.rows ? ", outside 1 .. " + std::to_string(fixed.rows)
+                                                       : std::string(", a second time")) +
+                            " (the ids of a checkpoint are 1 .. N, each once)");
         }
+        ck.original_index.resize(fixed.rows);
+        for (std::size_t i = 0; i < fixed.rows; ++i) ck.original_index[i] = index_t(ids.values[i] - 1);
     }
     if (h5::exists(file.id(), "Parameters")) {
         auto pg = h5::open_group(file.id(), "Parameters", path);

@@ -5,6 +5,7 @@
 #include "spmhd/core/box.hpp"
 #include "spmhd/core/errors.hpp"
 #include "spmhd/core/particles.hpp"
+#include "spmhd/core/permutation.hpp"
 #include "spmhd/core/step_scratch.hpp"
 #include "spmhd/core/validate.hpp"
 #include "spmhd/divb/policies.hpp"
@@ -490,18 +491,15 @@ public:
         if (original.size() != n)
             throw std::invalid_argument(detail::cat("spmhd::System::restore_original_indices: ", original.size(),
                                                     " original indices for ", n, " particles"));
-        std::vector<bool> seen(n, false);
-        bool identity = true;
-        for (std::size_t a = 0; a < n; ++a) {
+        if (const std::size_t a = first_not_in_permutation(original.data(), n, index_t(0)); a < n) {
             const index_t o = original[a];
-            if (o < 0 || static_cast<std::size_t>(o) >= n || seen[static_cast<std::size_t>(o)])
-                throw std::invalid_argument(detail::cat(
-                    "spmhd::System::restore_original_indices: the original index ", o, " of particle ", a,
-                    o < 0 || static_cast<std::size_t>(o) >= n ? detail::cat(" is outside 0 .. ", n - 1)
-                                                              : std::string(" is given twice (not a permutation)")));
-            seen[static_cast<std::size_t>(o)] = true;
-            identity = identity && o == index_t(a);
+            throw std::invalid_argument(detail::cat(
+                "spmhd::System::restore_original_indices: the original index ", o, " of particle ", a,
+                o < 0 || static_cast<std::size_t>(o) >= n ? detail::cat(" is outside 0 .. ", n - 1)
+                                                          : std::string(" is given twice (not a permutation)")));
         }
+        bool identity = true;
+        for (std::size_t a = 0; a < n; ++a) identity = identity && original[a] == index_t(a);
         if (identity) {
             original_.clear();
             return;
