@@ -15,18 +15,19 @@ namespace spmhd::dissipation {
 ///   dv_a/dt -= sum_b m_b [ q^a_ab/(rho_a^2 Omega_a) F_ab(h_a) + q^b_ab/(rho_b^2 Omega_b) F_ab(h_b) ] rhat;
 ///   du_a/dt += -1/(Omega_a rho_a) sum_b m_b v_sig,a 1/2 (v_ab . rhat)^2 F_ab(h_a)   (Lambda_shock, >= 0).
 /// The heating balances the kinetic energy removed pair by pair, so total energy is conserved.
-/// With `transverse = true` the term acts on the whole v_ab instead of its projection (v_ab . rhat) rhat
+/// With `Transverse = true` the term acts on the whole v_ab instead of its projection (v_ab . rhat) rhat
 /// (Price & Monaghan 2004a/2005), damping the transverse velocity jumps of MHD shocks; the heating then uses
 /// |v_ab|^2 so energy is still conserved, but the force is no longer central (angular momentum is not exact).
-/// `Switch` sets alpha_a: switches::Constant, switches::MorrisMonaghan or switches::CullenDehnen.
-template <class Switch = switches::Constant>
+/// `Switch` sets alpha_a: switches::Constant, switches::MorrisMonaghan or switches::CullenDehnen.  The form is a
+/// compile-time choice, so the pair loop computes only its own.
+template <class Switch = switches::Constant, bool Transverse = false>
 struct Viscosity {
     using category = tag::dissipation;
     using switch_type = Switch;
+    static constexpr bool transverse = Transverse;
 
     Switch alpha_switch{};
     double beta = 2.0;
-    bool transverse = false;
 
     void validate() const {
         if (!(beta >= 0 && beta <= 10))
@@ -46,14 +47,15 @@ struct Viscosity {
         const Real vsig_b = p.alpha_b * p.cf_b + Real(beta) * w;
         const Real ga = Real(0.5) * vsig_a * p.Fa * p.inv_OmRho_a;  // F/(rho Omega) <= 0
         const Real gb = Real(0.5) * vsig_b * p.Fb * p.inv_OmRho_b;
-        // transverse (Price et al. 2018, eq. 40: q along v_ab) or along rhat, blended without a branch
-        const Real t = transverse ? Real(1) : Real(0);
-        const Real on = w > 0 ? Real(1) : Real(0);
         const Real mg = p.m_b * (ga + gb);
-        r.dv += (t * on * mg) * p.v_ab;
-        // q^a/(rho_a^2 Omega_a) F_a = -1/2 v_sig,a (v.rhat) F_a/(rho_a Omega_a) = ga w
-        r.dv.template head<Dim>() -= ((Real(1) - t) * mg * w) * p.rhat;
-        r.du -= p.m_b * ga * (t * on * p.v_ab.squaredNorm() + (Real(1) - t) * w * w);
+        if constexpr (Transverse) {  // along v_ab, for approaching pairs (without a branch: the loop is vectorised)
+            const Real on = w > 0 ? Real(1) : Real(0);
+            r.dv += (on * mg) * p.v_ab;
+            r.du -= p.m_b * ga * (on * p.v_ab.squaredNorm());
+        } else {  // along rhat: q^a/(rho_a^2 Omega_a) F_a = -1/2 v_sig,a (v.rhat) F_a/(rho_a Omega_a) = ga w
+            r.dv.template head<Dim>() -= (mg * w) * p.rhat;
+            r.du -= p.m_b * ga * (w * w);
+        }
     }
 };
 

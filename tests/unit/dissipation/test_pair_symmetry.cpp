@@ -117,9 +117,7 @@ TEMPLATE_TEST_CASE_SIG("dissipation terms: two one-sided evaluations make one co
                        "[dissipation][pair]", ((int Dim), Dim), 1, 2, 3) {
     SECTION("viscosity (Monaghan 1997 signal-velocity form)") { check_term<Dim>(d::Viscosity<>{}, true); }
     SECTION("viscosity, transverse form") {
-        d::Viscosity<> visc;
-        visc.transverse = true;
-        check_term<Dim>(visc, true);
+        check_term<Dim>(d::Viscosity<spmhd::switches::Constant, true>{}, true);
     }
     SECTION("conductivity") { check_term<Dim>(d::Conductivity{}, false); }
     SECTION("resistivity, |v x r| signal") { check_term<Dim>(d::Resistivity<>{}, true); }
