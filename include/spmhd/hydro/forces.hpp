@@ -145,6 +145,14 @@ ForceStats compute_forces(const Phys& phys, const Box<Dim, Real>& box, ParticleD
     std::fill(records + record_end, records + record_end + simd::transpose_slack, Real(0));
 #pragma omp parallel reduction(+ : npairs)
     {
+    // Clang 14 vectorises the pair loop only where the terms' parameters are a copy that the loop's stores cannot
+    // reach (otherwise it cannot prove the stores independent of their loads): its force phase took 3.96 times GCC
+    // 12's without the copy.  GCC 12 vectorises the loop either way, and with the copy it took 1-2% longer.
+#if defined(__clang__)
+    const auto terms = phys.terms;
+#else
+    const auto& terms = phys.terms;
+#endif
     line_aligned_vector<Real> scratch, nb_fields;  // pair columns; the neighbours' records as columns (whole lines)
     // guided: each thread takes long runs of consecutive slots (long stretches of the Morton curve, whose neighbour
     // records stay in its own core's caches) and ever shorter ones towards the end, for the balance; chunks of 64
@@ -333,7 +341,7 @@ ForceStats compute_forces(const Phys& phys, const Box<Dim, Real>& box, ParticleD
                     using T = std::remove_cvref_t<decltype(term)>;
                     if constexpr (std::is_same_v<typename T::category, tag::dissipation>) term.pair(q, rj);
                 }(), ...);
-            }, phys.terms);
+            }, terms);
             for (int k = 0; k < VDim; ++k) col[c_dv + static_cast<std::size_t>(k)][j] = rj.dv[k];
             col[c_du][j] = rj.du;
             col[c_switch][j] = rj.switch_sum;
