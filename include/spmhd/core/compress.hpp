@@ -140,9 +140,17 @@ std::size_t compress_columns(const std::int64_t* index, const std::array<const d
 }
 
 namespace detail {
+/// Whether any of the half periods is finite (a direction in which a separation may take its minimum image).
+template <std::size_t D>
+bool any_finite(const std::array<double, D>& half_L) noexcept {
+    for (double h : half_L)
+        if (std::isfinite(h)) return true;
+    return false;
+}
+
 /// compress_within (ToBox false: distance to the point `centre`, separations and r2 written) and compress_within_box
 /// (ToBox true: distance to the box centre +- half, r2_out and d_out unused).
-template <bool ToBox, int Dim, std::size_t Columns>
+template <bool ToBox, bool Image, int Dim, std::size_t Columns>
 std::size_t compress_by_distance(const std::array<const double*, Dim>& x, const std::array<double, Dim>& centre,
                                  const std::array<double, Dim>& half, const std::array<double, Dim>& L,
                                  const std::array<double, Dim>& half_L, double bound, const std::int64_t* index,
@@ -168,10 +176,12 @@ std::size_t compress_by_distance(const std::array<const double*, Dim>& x, const 
         __m512d r2 = zero;
         for (std::size_t k = 0; k < D; ++k) {
             __m512d dk = _mm512_sub_pd(ck[k], _mm512_maskz_loadu_pd(lanes, x[k] + j));
-            const __mmask8 above = _mm512_cmp_pd_mask(dk, hk[k], _CMP_GT_OQ);
-            const __mmask8 below = _mm512_cmp_pd_mask(dk, nhk[k], _CMP_LT_OQ);
-            dk = _mm512_mask_sub_pd(dk, above, dk, Lk[k]);
-            dk = _mm512_mask_add_pd(dk, below, dk, Lk[k]);
+            if constexpr (Image) {  // (without: no direction's half period is finite, and these change nothing)
+                const __mmask8 above = _mm512_cmp_pd_mask(dk, hk[k], _CMP_GT_OQ);
+                const __mmask8 below = _mm512_cmp_pd_mask(dk, nhk[k], _CMP_LT_OQ);
+                dk = _mm512_mask_sub_pd(dk, above, dk, Lk[k]);
+                dk = _mm512_mask_add_pd(dk, below, dk, Lk[k]);
+            }
             if constexpr (ToBox)  // the gap (the zero-masking form: GCC 12 warns of the plain one's undefined source)
                 dk = _mm512_maskz_max_pd(0xFF, zero, _mm512_sub_pd(_mm512_abs_pd(dk), wk[k]));
             d[k] = dk;
@@ -222,8 +232,11 @@ std::size_t compress_within(const std::array<const double*, Dim>& x, const std::
                             const std::int64_t* index, const std::array<const double*, Columns>& in, std::size_t n,
                             std::int64_t* index_out, double* r2_out, const std::array<double*, Dim>& d_out,
                             const std::array<double*, Columns>& out) noexcept {
-    return detail::compress_by_distance<false, Dim, Columns>(x, p, std::array<double, Dim>{}, L, half_L, bound, index,
-                                                             in, n, index_out, r2_out, d_out, out);
+    if (detail::any_finite(half_L))
+        return detail::compress_by_distance<false, true, Dim, Columns>(x, p, std::array<double, Dim>{}, L, half_L, bound,
+                                                                       index, in, n, index_out, r2_out, d_out, out);
+    return detail::compress_by_distance<false, false, Dim, Columns>(x, p, std::array<double, Dim>{}, L, half_L, bound,
+                                                                    index, in, n, index_out, r2_out, d_out, out);
 }
 
 /// As compress_within, for the distance to the box centre +- half: the points whose gaps g_k = max(0, |d_k| - half_k)
@@ -235,8 +248,11 @@ std::size_t compress_within_box(const std::array<const double*, Dim>& x, const s
                                 const std::array<double, Dim>& half_L, double bound, const std::int64_t* index,
                                 const std::array<const double*, Columns>& in, std::size_t n, std::int64_t* index_out,
                                 const std::array<double*, Columns>& out) noexcept {
-    return detail::compress_by_distance<true, Dim, Columns>(x, centre, half, L, half_L, bound, index, in, n, index_out,
-                                                            nullptr, std::array<double*, Dim>{}, out);
+    if (detail::any_finite(half_L))
+        return detail::compress_by_distance<true, true, Dim, Columns>(x, centre, half, L, half_L, bound, index, in, n,
+                                                                      index_out, nullptr, std::array<double*, Dim>{}, out);
+    return detail::compress_by_distance<true, false, Dim, Columns>(x, centre, half, L, half_L, bound, index, in, n,
+                                                                   index_out, nullptr, std::array<double*, Dim>{}, out);
 }
 
 }  // namespace spmhd::simd

@@ -185,6 +185,22 @@ void append_within(const Box<Dim, Real>& box, const Vec<Dim, Real>& centre, cons
                                                  c.index.data() + n, out);
 }
 
+/// The periodic directions among `image` in which the query region, the box [lo, hi] widened by `radius`, reaches
+/// the periodic box's boundary (within 1e-9 of its length: positions are wrapped to round-off).  Only there can a
+/// separation that a query keeps, or the decision for one it does not, depend on the minimum image: elsewhere every
+/// particle within reach lies less than half a period away and its nearer images lie beyond reach.  The distance
+/// tests then skip the minimum image where it cannot act, with the same results.
+template <int Dim, class Real>
+std::array<bool, Dim> images_reached(const Box<Dim, Real>& box, const Vec<Dim, Real>& lo, const Vec<Dim, Real>& hi,
+                                     Real radius, std::type_identity_t<std::array<bool, Dim>> image) noexcept {
+    for (int k = 0; k < Dim; ++k) {
+        const Real slack = Real(1e-9) * box.length(k);
+        if (lo[k] - radius >= box.lo[k] + slack && hi[k] + radius <= box.hi[k] - slack)
+            image[static_cast<std::size_t>(k)] = false;
+    }
+    return image;
+}
+
 /// Start c as the (empty) candidates within `radius` of the box [lo, hi].
 template <int Dim, class Real>
 void begin_candidates(const Vec<Dim, Real>& lo, const Vec<Dim, Real>& hi, Real radius, Candidates<Dim, Real>& c) {
@@ -212,6 +228,7 @@ bool collect_candidates(const neighbours::Tree<Dim, Real>& tree, const Box<Dim, 
         else c.runs.emplace_back(first, last);
     });
     if (total > limit) return false;
+    c.image = images_reached(box, lo, hi, radius, c.image);
     c.reserve(total);
     const Vec<Dim, Real> centre = Real(0.5) * (lo + hi), half = Real(0.5) * (hi - lo);
     for (const auto& [first, last] : c.runs) {
@@ -231,7 +248,7 @@ template <int Dim, class Real>
 void filter_candidates(const Candidates<Dim, Real>& from, const Box<Dim, Real>& box, const Vec<Dim, Real>& lo,
                        const Vec<Dim, Real>& hi, Real radius, Candidates<Dim, Real>& c) {
     begin_candidates(lo, hi, radius, c);
-    c.image = from.image;
+    c.image = images_reached(box, lo, hi, radius, from.image);
     c.reserve(from.size());
     std::array<const Real*, Dim> xs, vs;
     for (std::size_t k = 0; k < static_cast<std::size_t>(Dim); ++k) {
@@ -251,11 +268,11 @@ template <int Dim, class Real>
 void keep_within(const Box<Dim, Real>& box, const Candidates<Dim, Real>& from, const Vec<Dim, Real>& xa, Real reach,
                  Candidates<Dim, Real>& near) {
     begin_candidates(xa, xa, reach, near);
-    near.image = from.image;
+    near.image = images_reached(box, xa, xa, reach, from.image);
     near.reserve(from.size());
     constexpr std::size_t D = static_cast<std::size_t>(Dim);
     Real L[Dim], half_L[Dim];
-    box.image_periods(L, half_L, from.image);
+    box.image_periods(L, half_L, near.image);
     std::array<Real, D> p, period, half_period;
     std::array<const Real*, D> x;
     std::array<Real*, D> d;

@@ -9,6 +9,10 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <random>
+#include <utility>
+#include <vector>
 
 namespace {
 template <int Dim>
@@ -144,4 +148,73 @@ TEST_CASE("particles outside a periodic box are wrapped and counted", "[errors]"
     CHECK(sys.wrapped_at_setup() == 2);
     CHECK(sys.particles().x(3, 0) == Approx(3.5 / 32));
     CHECK(sys.particles().x(7, 0) == Approx(7.5 / 32));
+}
+
+TEST_CASE("a query takes no minimum image where it cannot reach the periodic boundary, with the same candidates "
+          "and separations as with it",
+          "[density][periodic]") {
+    // A periodic box of unequal sides, points filling it (some on its lower faces), and queries (a box widened by a
+    // radius) from deep inside to across the boundary: in each the distance tests with the narrowed image
+    // directions (images_reached) must keep the same points, with bitwise the same separations, as with every
+    // periodic direction imaged.
+    using spmhd::Vec;
+    spmhd::Box<3> box = spmhd::Box<3>::fully_periodic(Vec<3>(0.0, -0.5, 2.0), Vec<3>(1.3, 0.7, 3.0));
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    const std::size_t n = 3000;
+    std::array<std::vector<double>, 3> x;
+    std::vector<std::int64_t> index(n);
+    for (std::size_t k = 0; k < 3; ++k) x[k].resize(n);
+    for (std::size_t j = 0; j < n; ++j) {
+        index[j] = static_cast<std::int64_t>(j);
+        for (int k = 0; k < 3; ++k)
+            x[static_cast<std::size_t>(k)][j] = j % 50 == 0 ? box.lo[k] : box.lo[k] + unit(rng) * box.length(k);
+    }
+    const std::array<const double*, 3> xs{x[0].data(), x[1].data(), x[2].data()};
+    const std::array<const double*, 1> in{x[0].data()};  // (a column carried along)
+    auto run = [&](bool to_box, const Vec<3>& lo, const Vec<3>& hi, double radius, const std::array<bool, 3>& image) {
+        double L[3], half_L[3];
+        box.image_periods(L, half_L, image);
+        const std::array<double, 3> Ls{L[0], L[1], L[2]}, half_Ls{half_L[0], half_L[1], half_L[2]};
+        const std::array<double, 3> centre{0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2])};
+        const std::array<double, 3> half{0.5 * (hi[0] - lo[0]), 0.5 * (hi[1] - lo[1]), 0.5 * (hi[2] - lo[2])};
+        std::vector<std::int64_t> kept(n + spmhd::simd::compress_slack);
+        std::vector<double> r2(n + spmhd::simd::compress_slack), carried(n + spmhd::simd::compress_slack);
+        std::array<std::vector<double>, 3> d;
+        for (auto& c : d) c.resize(n + spmhd::simd::compress_slack);
+        const std::size_t count =
+            to_box ? spmhd::simd::compress_within_box<3>(xs, centre, half, Ls, half_Ls, radius * radius, index.data(), in,
+                                                        n, kept.data(), std::array<double*, 1>{carried.data()})
+                   : spmhd::simd::compress_within<3>(xs, centre, Ls, half_Ls, radius * radius, index.data(), in, n,
+                                                    kept.data(), r2.data(), {d[0].data(), d[1].data(), d[2].data()},
+                                                    std::array<double*, 1>{carried.data()});
+        kept.resize(count);
+        std::vector<double> values;  // the separations and r^2 as kept (to a point), or the carried column
+        for (std::size_t j = 0; j < count; ++j) {
+            values.push_back(carried[j]);
+            if (!to_box) values.insert(values.end(), {r2[j], d[0][j], d[1][j], d[2][j]});
+        }
+        return std::pair{kept, values};
+    };
+    int narrowed = 0, kept_some = 0;
+    for (int q = 0; q < 400; ++q) {
+        const bool to_box = q % 2 == 0;
+        Vec<3> lo, hi;
+        for (int k = 0; k < 3; ++k) {
+            const double a = box.lo[k] + unit(rng) * box.length(k), w = to_box ? 0.1 * unit(rng) * box.length(k) : 0.0;
+            lo[k] = a;
+            hi[k] = std::min(a + w, box.hi[k]);
+        }
+        const double radius = 0.3 * unit(rng);  // below half the smallest side less the widest query box
+        const std::array<bool, 3> all{true, true, true};
+        const std::array<bool, 3> image = spmhd::hydro::detail::images_reached(box, lo, hi, radius, all);
+        narrowed += !image[0] || !image[1] || !image[2];
+        const auto full = run(to_box, lo, hi, radius, all), narrow = run(to_box, lo, hi, radius, image);
+        kept_some += !full.first.empty();
+        REQUIRE(narrow.first == full.first);
+        REQUIRE(narrow.second == full.second);  // bitwise
+    }
+    CHECK(narrowed > 100);   // the narrowing did act
+    CHECK(narrowed < 400);   // and queries across the boundary kept their images
+    CHECK(kept_some > 300);
 }
