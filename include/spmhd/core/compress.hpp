@@ -149,14 +149,15 @@ bool any_finite(const std::array<double, D>& half_L) noexcept {
 }
 
 /// compress_within (ToBox false: distance to the point `centre`, separations and r2 written) and compress_within_box
-/// (ToBox true: distance to the box centre +- half, r2_out and d_out unused).
+/// (ToBox true: distance to the box centre +- half, r2_out and d_out unused); Image: whether any direction takes the
+/// minimum image (without, none does and the image's compares are left out).
 template <bool ToBox, bool Image, int Dim, std::size_t Columns>
-std::size_t compress_by_distance(const std::array<const double*, Dim>& x, const std::array<double, Dim>& centre,
-                                 const std::array<double, Dim>& half, const std::array<double, Dim>& L,
-                                 const std::array<double, Dim>& half_L, double bound, const std::int64_t* index,
-                                 const std::array<const double*, Columns>& in, std::size_t n, std::int64_t* index_out,
-                                 double* r2_out, const std::array<double*, Dim>& d_out,
-                                 const std::array<double*, Columns>& out) noexcept {
+std::size_t compress_by_distance_imaged(const std::array<const double*, Dim>& x, const std::array<double, Dim>& centre,
+                                        const std::array<double, Dim>& half, const std::array<double, Dim>& L,
+                                        const std::array<double, Dim>& half_L, double bound, const std::int64_t* index,
+                                        const std::array<const double*, Columns>& in, std::size_t n,
+                                        std::int64_t* index_out, double* r2_out, const std::array<double*, Dim>& d_out,
+                                        const std::array<double*, Columns>& out) noexcept {
     constexpr std::size_t D = static_cast<std::size_t>(Dim);
     std::size_t kept = 0;
 #if defined(SPMHD_COMPRESS_AVX512)
@@ -217,6 +218,21 @@ std::size_t compress_by_distance(const std::array<const double*, Dim>& x, const 
 #endif
     return kept;
 }
+
+/// compress_by_distance_imaged with Image where any direction's half period is finite.
+template <bool ToBox, int Dim, std::size_t Columns>
+std::size_t compress_by_distance(const std::array<const double*, Dim>& x, const std::array<double, Dim>& centre,
+                                 const std::array<double, Dim>& half, const std::array<double, Dim>& L,
+                                 const std::array<double, Dim>& half_L, double bound, const std::int64_t* index,
+                                 const std::array<const double*, Columns>& in, std::size_t n, std::int64_t* index_out,
+                                 double* r2_out, const std::array<double*, Dim>& d_out,
+                                 const std::array<double*, Columns>& out) noexcept {
+    if (any_finite(half_L))
+        return compress_by_distance_imaged<ToBox, true, Dim>(x, centre, half, L, half_L, bound, index, in, n,
+                                                             index_out, r2_out, d_out, out);
+    return compress_by_distance_imaged<ToBox, false, Dim>(x, centre, half, L, half_L, bound, index, in, n, index_out,
+                                                          r2_out, d_out, out);
+}
 }  // namespace detail
 
 /// The compaction by distance to a point p of the n points x[k][j] (k < Dim): those with r2_j = |d_j|^2 < bound, where
@@ -232,11 +248,8 @@ std::size_t compress_within(const std::array<const double*, Dim>& x, const std::
                             const std::int64_t* index, const std::array<const double*, Columns>& in, std::size_t n,
                             std::int64_t* index_out, double* r2_out, const std::array<double*, Dim>& d_out,
                             const std::array<double*, Columns>& out) noexcept {
-    if (detail::any_finite(half_L))
-        return detail::compress_by_distance<false, true, Dim, Columns>(x, p, std::array<double, Dim>{}, L, half_L, bound,
-                                                                       index, in, n, index_out, r2_out, d_out, out);
-    return detail::compress_by_distance<false, false, Dim, Columns>(x, p, std::array<double, Dim>{}, L, half_L, bound,
-                                                                    index, in, n, index_out, r2_out, d_out, out);
+    return detail::compress_by_distance<false, Dim>(x, p, std::array<double, Dim>{}, L, half_L, bound, index, in, n,
+                                                    index_out, r2_out, d_out, out);
 }
 
 /// As compress_within, for the distance to the box centre +- half: the points whose gaps g_k = max(0, |d_k| - half_k)
@@ -248,11 +261,8 @@ std::size_t compress_within_box(const std::array<const double*, Dim>& x, const s
                                 const std::array<double, Dim>& half_L, double bound, const std::int64_t* index,
                                 const std::array<const double*, Columns>& in, std::size_t n, std::int64_t* index_out,
                                 const std::array<double*, Columns>& out) noexcept {
-    if (detail::any_finite(half_L))
-        return detail::compress_by_distance<true, true, Dim, Columns>(x, centre, half, L, half_L, bound, index, in, n,
-                                                                      index_out, nullptr, std::array<double*, Dim>{}, out);
-    return detail::compress_by_distance<true, false, Dim, Columns>(x, centre, half, L, half_L, bound, index, in, n,
-                                                                   index_out, nullptr, std::array<double*, Dim>{}, out);
+    return detail::compress_by_distance<true, Dim>(x, centre, half, L, half_L, bound, index, in, n, index_out, nullptr,
+                                                   std::array<double*, Dim>{}, out);
 }
 
 }  // namespace spmhd::simd
