@@ -301,11 +301,16 @@ ForceStats compute_forces(const Phys& phys, const Box<Dim, Real>& box, ParticleD
                 q.cf_a = detail::fast_speed(q.cs_a * q.cs_a, Ba2 * q.inv_rho_a, Bad * Bad * (inv_r2 * q.inv_rho_a));
                 q.cf_b = detail::fast_speed(q.cs_b * q.cs_b, Bb2 * q.inv_rho_b, Bbd * Bbd * (inv_r2 * q.inv_rho_b));
                 const Real fa = q.Fa * inv_OmRho2_a, fb = q.Fb * inv_OmRho2_b;
+                const Vec<VDim, Real> B_ab = q.B_a - q.B_b;
                 // Maxwell stress S.rhat = -(P + B^2/2) rhat + B (B.rhat)
                 rj.dv.template head<Dim>() -= q.m_b * ((q.P_a + Real(0.5) * Ba2) * fa + (q.P_b + Real(0.5) * Bb2) * fb) * q.rhat;
-                rj.dv += q.m_b * (Ban * fa * q.B_a + Bbn * fb * q.B_b);
                 if constexpr (Phys::borve_correction || clean == divb::Kind::powell)
-                    rj.dv -= q.m_b * (Ban * fa + Bbn * fb) * q.B_a;
+                    // the stress's B (B.rhat) terms m_b [B_a (B_a.rhat) f_a + B_b (B_b.rhat) f_b] with the correction
+                    // -B_a m_b [(B_a.rhat) f_a + (B_b.rhat) f_b]: the B_a (B_a.rhat) f_a terms cancel, which leaves
+                    // m_b (B_b.rhat) f_b (B_b - B_a)
+                    rj.dv -= (q.m_b * (Bbn * fb)) * B_ab;
+                else
+                    rj.dv += q.m_b * (Ban * fa * q.B_a + Bbn * fb * q.B_b);
                 if constexpr (!Phys::euler_potentials) rj.dBevol -= q.m_b * Ban * fa * q.v_ab;
                 if constexpr (Phys::nonideal_in_force_loop) {  // d(B/rho)/dt = -sum_b m_b [ (rhat x D_a) f_a + (rhat x D_b) f_b ]
                     Vec<3, Real> Db;
@@ -323,7 +328,6 @@ ForceStats compute_forces(const Phys& phys, const Box<Dim, Real>& box, ParticleD
                 }
                 // the field gradient sum_b m_b F_a (B_a - B_b) rhat^T (and div B, its trace) as the products of two
                 // factor columns, m_b F_a (B_a - B_b) and rhat, summed after the loop: 6 columns instead of 10
-                const Vec<VDim, Real> B_ab = q.B_a - q.B_b;
                 const Real wB = q.m_b * q.Fa;
                 for (int i = 0; i < VDim; ++i) col[c_wB + static_cast<std::size_t>(i)][j] = wB * B_ab[i];
                 for (int k = 0; k < Dim; ++k) col[c_rhat + static_cast<std::size_t>(k)][j] = q.rhat[k];
