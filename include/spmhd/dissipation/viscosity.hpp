@@ -45,8 +45,8 @@ struct Viscosity {
         const Real w = std::max(Real(0), -p.vdotr);
         const Real vsig_a = p.alpha_a * p.cf_a + Real(beta) * w;
         const Real vsig_b = p.alpha_b * p.cf_b + Real(beta) * w;
-        const Real ga = Real(0.5) * vsig_a * p.Fa * p.inv_OmRho_a;  // F/(rho Omega) <= 0
-        const Real gb = Real(0.5) * vsig_b * p.Fb * p.inv_OmRho_b;
+        const Real ga = Real(0.5) * vsig_a * (p.Fa * p.inv_OmRho_a);  // F/(rho Omega) <= 0
+        const Real gb = Real(0.5) * vsig_b * (p.Fb * p.inv_OmRho_b);
         const Real mg = p.m_b * (ga + gb);
         if constexpr (Transverse) {  // along v_ab, for approaching pairs (without a branch: the loop is vectorised)
             const Real on = w > 0 ? Real(1) : Real(0);

@@ -43,8 +43,8 @@ namespace detail {
 /// (Price 2012, eq. 101), with v_A^2 = B^2/rho.
 template <class Real>
 Real fast_speed(Real cs2, Real vA2, Real Bn2_over_rho) noexcept {
-    const Real s = cs2 + vA2;
-    return std::sqrt(Real(0.5) * (s + std::sqrt(std::max(Real(0), s * s - Real(4) * cs2 * Bn2_over_rho))));
+    const Real half_s = Real(0.5) * (cs2 + vA2);  // c_f = sqrt(s/2 + sqrt(s^2/4 - c^2 (B.rhat)^2/rho)), s = c^2 + v_A^2
+    return std::sqrt(half_s + std::sqrt(std::max(Real(0), half_s * half_s - cs2 * Bn2_over_rho)));
 }
 /// max(0, max_j c[j]), j < n; c is read in whole groups of 8, up to index roundup8(n) - 1 (the entries past n are
 /// left out).
