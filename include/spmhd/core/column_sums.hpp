@@ -76,6 +76,23 @@ inline void store_lane_totals(const __m512d (&s)[8], std::size_t m, double* out)
 #endif
 }  // namespace detail
 
+#if defined(SPMHD_COLUMN_SUMS_AVX512)
+namespace detail {
+/// The lane-wise partial sums of M columns (M <= 8, known at compile time, so that the M sums stay in registers):
+/// one pass over the groups of 8, the columns side by side, then the masked tail.
+template <std::size_t M>
+void column_block_sums(const double* const* columns, std::size_t full, __mmask8 tail, double* out) noexcept {
+    __m512d s[8];
+    for (std::size_t c = 0; c < 8; ++c) s[c] = _mm512_setzero_pd();
+    for (std::size_t j = 0; j < full; j += 8)
+        for (std::size_t c = 0; c < M; ++c) s[c] = _mm512_add_pd(s[c], _mm512_loadu_pd(columns[c] + j));
+    if (tail)
+        for (std::size_t c = 0; c < M; ++c) s[c] = _mm512_add_pd(s[c], _mm512_maskz_loadu_pd(tail, columns[c] + full));
+    store_lane_totals(s, M, out);
+}
+}  // namespace detail
+#endif
+
 /// out[k] = sum_{j < n} columns[k][j] for k < ncols.  A column is read in whole groups of 8, up to index
 /// roundup8(n) - 1; the entries past n are not added (they may hold anything).
 template <class Real>
@@ -85,22 +102,49 @@ void column_sums(const Real* const* columns, std::size_t ncols, std::size_t n, R
         const std::size_t full = n / 8 * 8;
         const __mmask8 tail = static_cast<__mmask8>((1u << (n - full)) - 1u);
         for (std::size_t k0 = 0; k0 < ncols; k0 += 8) {
-            const std::size_t m = std::min<std::size_t>(8, ncols - k0);
-            __m512d s[8];
-            for (std::size_t c = 0; c < 8; ++c) s[c] = _mm512_setzero_pd();
-            for (std::size_t c = 0; c < m; ++c) {
-                const double* col = columns[k0 + c];
-                for (std::size_t j = 0; j < full; j += 8)
-                    s[c] = _mm512_add_pd(s[c], _mm512_loadu_pd(col + j));
-                if (tail) s[c] = _mm512_add_pd(s[c], _mm512_maskz_loadu_pd(tail, col + full));
+            const double* const* c = columns + k0;
+            switch (std::min<std::size_t>(8, ncols - k0)) {  // (the block's width at compile time)
+            case 1: detail::column_block_sums<1>(c, full, tail, out + k0); break;
+            case 2: detail::column_block_sums<2>(c, full, tail, out + k0); break;
+            case 3: detail::column_block_sums<3>(c, full, tail, out + k0); break;
+            case 4: detail::column_block_sums<4>(c, full, tail, out + k0); break;
+            case 5: detail::column_block_sums<5>(c, full, tail, out + k0); break;
+            case 6: detail::column_block_sums<6>(c, full, tail, out + k0); break;
+            case 7: detail::column_block_sums<7>(c, full, tail, out + k0); break;
+            default: detail::column_block_sums<8>(c, full, tail, out + k0); break;
             }
-            detail::store_lane_totals(s, m, out + k0);
         }
         return;
     }
 #endif
     detail::column_sums_scalar(columns, ncols, n, out);
 }
+
+#if defined(SPMHD_COLUMN_SUMS_AVX512)
+namespace detail {
+/// column_products for NU x NV products known at compile time, so that the NU NV lane-wise sums stay in registers.
+template <std::size_t NU, std::size_t NV>
+void column_block_products(const double* const* u, const double* const* v, std::size_t full, __mmask8 tail,
+                           double* out) noexcept {
+    constexpr std::size_t P = NU * NV;
+    __m512d s[16];
+    for (auto& lanes : s) lanes = _mm512_setzero_pd();
+    auto add_group = [&](std::size_t j, __mmask8 lanes) {
+        __m512d uj[NU], vj[NV];
+        for (std::size_t i = 0; i < NU; ++i) uj[i] = _mm512_maskz_loadu_pd(lanes, u[i] + j);
+        for (std::size_t k = 0; k < NV; ++k) vj[k] = _mm512_maskz_loadu_pd(lanes, v[k] + j);
+        for (std::size_t i = 0; i < NU; ++i)
+            for (std::size_t k = 0; k < NV; ++k) s[i * NV + k] = _mm512_fmadd_pd(uj[i], vj[k], s[i * NV + k]);
+    };
+    for (std::size_t j = 0; j < full; j += 8) add_group(j, 0xFF);
+    if (tail) add_group(full, tail);
+    __m512d low[8], high[8];
+    for (std::size_t p = 0; p < 8; ++p) low[p] = s[p], high[p] = s[p + 8];
+    store_lane_totals(low, std::min<std::size_t>(P, 8), out);
+    if constexpr (P > 8) store_lane_totals(high, P - 8, out + 8);
+}
+}  // namespace detail
+#endif
 
 /// out[i nv + k] = sum_{j < n} u[i][j] v[k][j] for i < nu <= 3, k < nv <= 3: the sums of a 3 x 3 outer product over
 /// the pairs (e.g. the field gradient sum_b w_b (B_a - B_b) rhat^T) from its 3 + 3 factor columns, instead of 9
@@ -114,24 +158,18 @@ void column_products(const Real* const* u, std::size_t nu, const Real* const* v,
     if constexpr (std::is_same_v<Real, double>) {
         const std::size_t full = n / 8 * 8;
         const __mmask8 tail = static_cast<__mmask8>((1u << (n - full)) - 1u);
-        __m512d s[2][8];  // product p = i nv + k in s[p / 8][p % 8]
-        for (auto& half : s)
-            for (auto& lanes : half) lanes = _mm512_setzero_pd();
-        auto add_group = [&](std::size_t j, __mmask8 lanes) {
-            __m512d uj[3] = {_mm512_setzero_pd(), _mm512_setzero_pd(), _mm512_setzero_pd()}, vj[3] = {uj[0], uj[1], uj[2]};
-            for (std::size_t i = 0; i < nu; ++i) uj[i] = _mm512_maskz_loadu_pd(lanes, u[i] + j);
-            for (std::size_t k = 0; k < nv; ++k) vj[k] = _mm512_maskz_loadu_pd(lanes, v[k] + j);
-            for (std::size_t i = 0; i < nu; ++i)
-                for (std::size_t k = 0; k < nv; ++k) {
-                    const std::size_t p = i * nv + k;
-                    s[p / 8][p % 8] = _mm512_fmadd_pd(uj[i], vj[k], s[p / 8][p % 8]);
-                }
-        };
-        for (std::size_t j = 0; j < full; j += 8) add_group(j, 0xFF);
-        if (tail) add_group(full, tail);
-        const std::size_t products = nu * nv;
-        detail::store_lane_totals(s[0], std::min<std::size_t>(products, 8), out);
-        if (products > 8) detail::store_lane_totals(s[1], products - 8, out + 8);
+        switch (nu * 4 + nv) {  // (the sizes at compile time)
+        case 5: detail::column_block_products<1, 1>(u, v, full, tail, out); break;
+        case 6: detail::column_block_products<1, 2>(u, v, full, tail, out); break;
+        case 7: detail::column_block_products<1, 3>(u, v, full, tail, out); break;
+        case 9: detail::column_block_products<2, 1>(u, v, full, tail, out); break;
+        case 10: detail::column_block_products<2, 2>(u, v, full, tail, out); break;
+        case 11: detail::column_block_products<2, 3>(u, v, full, tail, out); break;
+        case 13: detail::column_block_products<3, 1>(u, v, full, tail, out); break;
+        case 14: detail::column_block_products<3, 2>(u, v, full, tail, out); break;
+        case 15: detail::column_block_products<3, 3>(u, v, full, tail, out); break;
+        default: break;  // (no products)
+        }
         return;
     }
 #endif
