@@ -176,4 +176,29 @@ void column_products(const Real* const* u, std::size_t nu, const Real* const* v,
     detail::column_products_scalar(u, nu, v, nv, n, out);
 }
 
+/// max(0, max_{j < n} c[j]): the largest entry of a column of non-negative numbers (e.g. signal speeds), 0 when n = 0;
+/// read in whole groups of 8, up to index roundup8(n) - 1, the entries past n left out (they may hold anything but a
+/// signalling NaN).  A maximum does not depend on the order, so both paths give the same bits.
+template <class Real>
+Real column_max(const Real* c, std::size_t n) noexcept {
+#if defined(SPMHD_COLUMN_SUMS_AVX512)
+    if constexpr (std::is_same_v<Real, double>) {
+        const std::size_t full = n / 8 * 8;
+        const __mmask8 tail = static_cast<__mmask8>((1u << (n - full)) - 1u);
+        __m512d m = _mm512_setzero_pd();
+        const __mmask8 all = 0xFF;  // (the zero-masking form: GCC 12 warns of the plain one's undefined source)
+        for (std::size_t j = 0; j < full; j += 8) m = _mm512_maskz_max_pd(all, _mm512_loadu_pd(c + j), m);
+        if (tail) m = _mm512_maskz_max_pd(all, _mm512_maskz_loadu_pd(tail, c + full), m);  // (+0 past n: m >= 0)
+        alignas(64) double lanes[8];  // (not _mm512_reduce_max_pd: GCC 12 warns inside it with -Wall)
+        _mm512_store_pd(lanes, m);
+        double most = lanes[0];
+        for (int l = 1; l < 8; ++l) most = lanes[l] > most ? lanes[l] : most;
+        return most;
+    }
+#endif
+    Real m = 0;
+    for (std::size_t j = 0; j < n; ++j) m = c[j] > m ? c[j] : m;
+    return m;
+}
+
 }  // namespace spmhd::simd

@@ -46,19 +46,6 @@ Real fast_speed(Real cs2, Real vA2, Real Bn2_over_rho) noexcept {
     const Real half_s = Real(0.5) * (cs2 + vA2);  // c_f = sqrt(s/2 + sqrt(s^2/4 - c^2 (B.rhat)^2/rho)), s = c^2 + v_A^2
     return std::sqrt(half_s + std::sqrt(std::max(Real(0), half_s * half_s - cs2 * Bn2_over_rho)));
 }
-/// max(0, max_j c[j]), j < n; c is read in whole groups of 8, up to index roundup8(n) - 1 (the entries past n are
-/// left out).
-template <class Real>
-Real column_max(const Real* c, std::size_t n) noexcept {
-    Real m[8] = {};
-    const std::size_t padded = (n + 7) / 8 * 8;
-    for (std::size_t j = 0; j < padded; j += 8)
-        for (std::size_t l = 0; l < 8; ++l) m[l] = j + l < n && c[j + l] > m[l] ? c[j + l] : m[l];
-    const Real even = std::max(std::max(m[0], m[4]), std::max(m[2], m[6]));
-    const Real odd = std::max(std::max(m[1], m[5]), std::max(m[3], m[7]));
-    return std::max(even, odd);
-}
-
 /// The cleaning field of particle a as the pair terms use it: c_h psi with the variable cleaning speed (Tricco, Price
 /// & Bate 2016), psi with Dedner's or the constrained cleaning, zero without cleaning.
 template <class Phys, int Dim, int VDim, class Real>
@@ -358,7 +345,7 @@ ForceStats compute_forces(const Phys& phys, const Box<Dim, Real>& box, ParticleD
         npairs += static_cast<std::size_t>(sum(c_inside));
         for (int k = 0; k < VDim; ++k) rates.dv[k] = sum(c_dv + static_cast<std::size_t>(k));
         rates.du = sum(c_du);
-        rates.vsig = std::max(rates.vsig, detail::column_max(col[c_vsig], count));
+        rates.vsig = std::max(rates.vsig, simd::column_max(col[c_vsig], count));
         rates.switch_sum = sum(c_switch);
         if constexpr (Phys::magnetic) {
             for (int k = 0; k < VDim; ++k) rates.dBevol[k] = sum(c_dB + static_cast<std::size_t>(k));

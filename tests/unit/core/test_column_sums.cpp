@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Column sums and products (core/column_sums.hpp): every total equals the scalar definition bit for bit and the exact
+// Column sums, products and maxima (core/column_sums.hpp): every total equals the scalar definition bit for bit and the exact
 // sum to round-off, for any column count and length; the entries past n (here NaN) are never added; nothing is written
 // past the last total.  Compiled with -march=native where the compiler accepts it (tests/CMakeLists.txt), so on an AVX-512
 // machine it checks the vector path against the scalar one.
@@ -7,6 +7,7 @@
 
 #include <spmhd/core/column_sums.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -71,4 +72,26 @@ TEST_CASE("column_products sums each product of two columns in the scalar defini
                     }
                 REQUIRE(out[nu * nv] == -7.0);
             }
+}
+
+TEST_CASE("column_max is the largest of a column's first n entries, 0 for none", "[core][column_sums]") {
+    namespace simd = spmhd::simd;
+    std::mt19937_64 rng(13);
+    std::uniform_real_distribution<double> value(0.0, 1.0);
+    for (std::size_t n : {0u, 1u, 5u, 8u, 13u, 16u, 61u, 200u}) {
+        const std::size_t padded = (n + 7) / 8 * 8;
+        std::vector<double> c(padded);
+        for (std::size_t j = 0; j < padded; ++j) c[j] = j < n ? value(rng) : 2.0;  // past n: larger, never taken
+        double expected = 0;
+        for (std::size_t j = 0; j < n; ++j) expected = std::max(expected, c[j]);
+        REQUIRE(simd::column_max(c.data(), n) == expected);
+        for (std::size_t at = 0; at < n; ++at) {  // the largest entry at each position in turn
+            std::vector<double> d = c;
+            d[at] = 1.5;
+            REQUIRE(simd::column_max(d.data(), n) == 1.5);
+        }
+    }
+    std::vector<double> zeros(8, -0.0);
+    REQUIRE(simd::column_max(zeros.data(), 8) == 0.0);
+    REQUIRE_FALSE(std::signbit(simd::column_max(zeros.data(), 8)));
 }
