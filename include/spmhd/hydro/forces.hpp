@@ -40,11 +40,15 @@ struct ForceStats {
 
 namespace detail {
 /// Fast magnetosonic speed along rhat: c_f^2 = 1/2 [ c^2 + v_A^2 + sqrt((c^2 + v_A^2)^2 - 4 c^2 (B.rhat)^2/rho) ]
-/// (Price 2012, eq. 101), with v_A^2 = B^2/rho.
+/// (Price 2012, eq. 101), with v_A^2 = B^2/rho, from the separation r (r2 = |r|^2, rinv = 1/|r|) and Bd = B.r:
+///   c_f = sqrt(s/2 + sqrt(s^2 |r|^2/4 - c^2 (B.r)^2/rho) / |r|),  s = c^2 + v_A^2,
+/// so that the inner root waits for r^2 and B.r only, not for the division that gives 1/r^2.  (At r = 0, where
+/// rinv = 0 and a pair contributes nothing, it gives sqrt(s/2).)
 template <class Real>
-Real fast_speed(Real cs2, Real vA2, Real Bn2_over_rho) noexcept {
-    const Real half_s = Real(0.5) * (cs2 + vA2);  // c_f = sqrt(s/2 + sqrt(s^2/4 - c^2 (B.rhat)^2/rho)), s = c^2 + v_A^2
-    return std::sqrt(half_s + std::sqrt(std::max(Real(0), half_s * half_s - cs2 * Bn2_over_rho)));
+Real fast_speed(Real cs2, Real vA2, Real Bd, Real r2, Real rinv, Real inv_rho) noexcept {
+    const Real half_s = Real(0.5) * (cs2 + vA2);
+    const Real inner2 = half_s * half_s * r2 - cs2 * (Bd * Bd * inv_rho);
+    return std::sqrt(half_s + std::sqrt(std::max(Real(0), inner2)) * rinv);
 }
 /// The cleaning field of particle a as the pair terms use it: c_h psi with the variable cleaning speed (Tricco, Price
 /// & Bate 2016), psi with Dedner's or the constrained cleaning, zero without cleaning.
@@ -285,8 +289,8 @@ ForceStats compute_forces(const Phys& phys, const Box<Dim, Real>& box, ParticleD
                 const Real Bad = q.B_a.template head<Dim>().dot(d), Bbd = q.B_b.template head<Dim>().dot(d);  // B.r
                 const Real Ban = Bad * rinv, Bbn = Bbd * rinv;
                 const Real Bb2 = q.B_b.squaredNorm();
-                q.cf_a = detail::fast_speed(q.cs_a * q.cs_a, Ba2 * q.inv_rho_a, Bad * Bad * (inv_r2 * q.inv_rho_a));
-                q.cf_b = detail::fast_speed(q.cs_b * q.cs_b, Bb2 * q.inv_rho_b, Bbd * Bbd * (inv_r2 * q.inv_rho_b));
+                q.cf_a = detail::fast_speed(q.cs_a * q.cs_a, Ba2 * q.inv_rho_a, Bad, r2, rinv, q.inv_rho_a);
+                q.cf_b = detail::fast_speed(q.cs_b * q.cs_b, Bb2 * q.inv_rho_b, Bbd, r2, rinv, q.inv_rho_b);
                 const Real fa = q.Fa * inv_OmRho2_a, fb = q.Fb * inv_OmRho2_b;
                 const Vec<VDim, Real> B_ab = q.B_a - q.B_b;
                 // Maxwell stress S.rhat = -(P + B^2/2) rhat + B (B.rhat)
