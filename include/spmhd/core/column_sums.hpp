@@ -176,9 +176,9 @@ void column_products(const Real* const* u, std::size_t nu, const Real* const* v,
     detail::column_products_scalar(u, nu, v, nv, n, out);
 }
 
-/// max(0, max_{j < n} c[j]): the largest entry of a column of non-negative numbers (e.g. signal speeds), 0 when n = 0;
-/// read in whole groups of 8, up to index roundup8(n) - 1, the entries past n left out (they may hold anything but a
-/// signalling NaN).  A maximum does not depend on the order, so both paths give the same bits.
+/// max(0, max_{j < n} c[j]): the largest entry of a column of non-negative numbers (e.g. signal speeds), 0 when n = 0.
+/// Read like column_sums (whole groups of 8; the entries past n are left out, they may hold anything).  A maximum does
+/// not depend on the order, so both paths give the same bits.
 template <class Real>
 Real column_max(const Real* c, std::size_t n) noexcept {
 #if defined(SPMHD_COLUMN_SUMS_AVX512)

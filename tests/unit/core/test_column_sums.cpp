@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
-// Column sums, products and maxima (core/column_sums.hpp): every total equals the scalar definition bit for bit and the exact
-// sum to round-off, for any column count and length; the entries past n (here NaN) are never added; nothing is written
-// past the last total.  Compiled with -march=native where the compiler accepts it (tests/CMakeLists.txt), so on an AVX-512
-// machine it checks the vector path against the scalar one.
+// Column sums, products and maxima (core/column_sums.hpp): every total equals the scalar definition bit for bit and
+// the exact sum to round-off, for any column count and length; the entries past n (here NaN) are never added; nothing
+// is written past the last total; a maximum is the largest of the first n entries wherever it lies.  Compiled with
+// -march=native where the compiler accepts it (tests/CMakeLists.txt), so on an AVX-512 machine it checks the vector
+// path against the scalar one.
 #include <catch2/catch.hpp>
 
 #include <spmhd/core/column_sums.hpp>
