@@ -255,10 +255,10 @@ ForceStats compute_forces(const Phys& phys, const Box<Dim, Real>& box, ParticleD
             for (int k = 0; k < Dim; ++k) {
                 d[k] = minimum_image_select(xa[k] - f[Rec::x + k][j], L[k], half_L[k]);
             }
-            // 1/r = r/r^2 and (B.rhat)^2 = (B.r)^2/r^2 below: the division by r^2 runs beside the square root, not
-            // after it, which shortens the pair's longest chain of latencies (square root, division, then the two
-            // nested square roots of the fast speeds; force phase -3% at 64^3).  (r^2 below the smallest normal
-            // number, ~1e-308, counts as coincident: 1/r^2 would overflow.)
+            // 1/r = r/r^2 below: the division by r^2 runs beside the square root, not after it (force phase -3% at
+            // 64^3), and the fast speeds' inner roots take r^2 and B.r (detail::fast_speed), so that they wait for
+            // neither: shorter chains of latencies.  (r^2 below the smallest normal number, ~1e-308, counts as
+            // coincident: 1/r^2 would overflow.)
             const Real r2 = d.squaredNorm();
             const Real r = std::sqrt(r2);
             const Real inv_r2 = r2 >= std::numeric_limits<Real>::min() ? Real(1) / r2 : Real(0);
