@@ -79,7 +79,7 @@ struct CullenDehnen {
     /// Pair sum for R_a (without the 1/rho_a).
     template <int Dim, int VDim, class Real>
     void pair(const Pair<Dim, VDim, Real>& p, Rates<VDim, Real>& r) const noexcept {
-        r.switch_sum += (p.divv_b < 0 ? Real(-1) : Real(1)) * p.m_b * p.Wa;
+        r.switch_sum += p.divv_sign_b * p.m_b * p.Wa;
     }
     template <class PS> void update(PS& ps, typename PS::real_type dt) const {
         using Real = typename PS::real_type;

@@ -31,6 +31,16 @@ concept EquationOfState = requires(const E& e, Real rho, Real u) {
     typename std::bool_constant<E::evolves_energy>;  // a constant expression
 };
 
+/// An equation of state whose P and cs^2 are a few multiplications of (rho, u), so that the force loop computes them
+/// per neighbour from rho and u instead of reading them (the MHD neighbour record then fits two cache lines):
+///   e.pressure(rho, u)             P, bitwise the same as evaluate(rho, u).P;
+///   e.sound_speed_squared(rho, u)  cs^2, with evaluate(rho, u).cs bitwise the same as its square root.
+template <class E, class Real = double>
+concept PressureFromEnergy = EquationOfState<E, Real> && requires(const E& e, Real rho, Real u) {
+    { e.pressure(rho, u) } -> std::same_as<Real>;
+    { e.sound_speed_squared(rho, u) } -> std::same_as<Real>;
+};
+
 /// Names what E lacks to be an EquationOfState<E, Real>; one sentence per missing member.
 template <class E, class Real = double>
 constexpr bool explain() {

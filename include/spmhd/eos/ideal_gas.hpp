@@ -20,8 +20,17 @@ struct IdealGas {
 
     template <class T>
     Thermo<T> evaluate(T rho, T u) const noexcept {
-        const T gm1 = T(gamma) - T(1);
-        return {gm1 * rho * u, std::sqrt(T(gamma) * gm1 * u)};
+        return {pressure(rho, u), std::sqrt(sound_speed_squared(rho, u))};
+    }
+    /// P = (gamma - 1) rho u (PressureFromEnergy: the force loop's own evaluation, the same bits as evaluate's).
+    template <class T>
+    T pressure(T rho, T u) const noexcept {
+        return (T(gamma) - T(1)) * rho * u;
+    }
+    /// cs^2 = gamma (gamma - 1) u.
+    template <class T>
+    T sound_speed_squared(T /*rho*/, T u) const noexcept {
+        return T(gamma) * (T(gamma) - T(1)) * u;
     }
 
     /// Specific internal energy for a given pressure: u = P / ((gamma - 1) rho).
@@ -38,5 +47,6 @@ struct IdealGas {
 };
 
 static_assert(EquationOfState<IdealGas> && EquationOfState<IdealGas, float>);
+static_assert(PressureFromEnergy<IdealGas> && PressureFromEnergy<IdealGas, float>);
 
 }  // namespace spmhd::eos

@@ -89,7 +89,7 @@ ForceStats compute_forces(const Phys& phys, const Box<Dim, Real>& box, ParticleD
                           c_vsig = Phys::magnetic ? 18 : 6, columns = c_vsig + 1;
     constexpr std::size_t summed = !Phys::magnetic ? c_dB : Phys::divb_kind == divb::Kind::dedner ? c_wB : c_gp0;
     // every particle's neighbour record, in the calling thread's step scratch
-    using Rec = detail::NeighbourRecord<Phys>;
+    using Rec = detail::NeighbourRecord<Phys, Real>;
     const std::size_t record_end = static_cast<std::size_t>(n) * Rec::stride;
     Real* const records = spmhd::detail::step_scratch<Real>(record_end + simd::transpose_slack);
 #pragma omp parallel for schedule(static)
@@ -123,7 +123,15 @@ ForceStats compute_forces(const Phys& phys, const Box<Dim, Real>& box, ParticleD
         Pair<Dim, VDim, Real> p;
         p.a = a;
         p.h_a = ps.h[a]; p.rho_a = ps.rho[a]; p.Omega_a = ps.omega[a]; p.P_a = ps.P[a]; p.cs_a = ps.cs[a];
-        p.u_a = ps.u[a]; p.alpha_a = ps.alpha[a];
+        p.u_a = ps.u[a]; p.alpha_a = Rec::own_switch(ps.alpha[a]);
+        // c_s^2 of a for the fast speed; with Rec::derived P and c_s from (rho, u) as for every neighbour, so that
+        // both sides of a pair see the same numbers whatever ps.P and ps.cs hold
+        [[maybe_unused]] Real cs2_a = p.cs_a * p.cs_a;
+        if constexpr (Rec::derived) {
+            p.P_a = phys.eos.pressure(p.rho_a, p.u_a);
+            cs2_a = phys.eos.sound_speed_squared(p.rho_a, p.u_a);
+            p.cs_a = std::sqrt(cs2_a);
+        }
         const Vec<Dim, Real> xa = ps.pos(a);
         const Vec<VDim, Real> va = ps.vel(a);
         p.Omega_b = p.rho_b = 1;
@@ -147,9 +155,9 @@ ForceStats compute_forces(const Phys& phys, const Box<Dim, Real>& box, ParticleD
             for (int k = 0; k < VDim; ++k) Da[k] = ps.D(a, k);
         if constexpr (Phys::magnetic) {
             p.B_a = ps.mag(a);
-            p.alphaB_a = ps.alphaB[a];
+            p.alphaB_a = Rec::own_switch(ps.alphaB[a]);
             Ba2 = p.B_a.squaredNorm();
-            rates.vsig = std::sqrt(p.cs_a * p.cs_a + Ba2 * p.inv_rho_a);
+            rates.vsig = std::sqrt(cs2_a + Ba2 * p.inv_rho_a);
         } else {
             p.B_a.setZero();
             p.B_b.setZero();
@@ -235,9 +243,20 @@ ForceStats compute_forces(const Phys& phys, const Box<Dim, Real>& box, ParticleD
             q.Fa = kernel::dw_dr_hinv<K, Dim>(r, hinv_a);
             q.Fb = kernel::dw_dr_hinv<K, Dim>(r, hinv_b);
             q.Wa = kernel::w_hinv<K, Dim>(r, hinv_a);
-            q.m_b = f[Rec::m][j];
-            q.rho_b = f[Rec::rho][j]; q.Omega_b = f[Rec::omega][j]; q.P_b = f[Rec::P][j]; q.cs_b = f[Rec::cs][j];
-            q.u_b = f[Rec::u][j]; q.alpha_b = f[Rec::alpha][j]; q.divv_b = f[Rec::divv][j];
+            const Real m_signed = f[Rec::m][j];  // (the sign of div v_b)
+            q.m_b = std::abs(m_signed);
+            q.divv_sign_b = std::copysign(Real(1), m_signed);
+            q.rho_b = f[Rec::rho][j]; q.Omega_b = f[Rec::omega][j];
+            q.u_b = f[Rec::u][j]; q.alpha_b = Rec::alpha_of(f, j);
+            [[maybe_unused]] Real cs2_b;
+            if constexpr (Rec::derived) {
+                q.P_b = phys.eos.pressure(q.rho_b, q.u_b);
+                cs2_b = phys.eos.sound_speed_squared(q.rho_b, q.u_b);
+                q.cs_b = std::sqrt(cs2_b);  // (computed only where a pair term reads it)
+            } else {
+                q.P_b = f[Rec::P][j]; q.cs_b = f[Rec::cs][j];
+                cs2_b = q.cs_b * q.cs_b;
+            }
             q.inv_OmRho_b = Real(1) / (q.Omega_b * q.rho_b);  // as set_reciprocals()
             q.inv_rho_b = q.Omega_b * q.inv_OmRho_b;
             col[c_inside][j] = inside ? Real(1) : Real(0);
@@ -246,12 +265,12 @@ ForceStats compute_forces(const Phys& phys, const Box<Dim, Real>& box, ParticleD
             [[maybe_unused]] const Real Pb_term = q.P_b * inv_OmRho2_b;
             if constexpr (Phys::magnetic) {
                 for (int k = 0; k < VDim; ++k) q.B_b[k] = f[Rec::B + k][j];
-                q.alphaB_b = f[Rec::alphaB][j];
+                q.alphaB_b = Rec::alphaB_of(f, j);
                 const Real Bad = q.B_a.template head<Dim>().dot(d), Bbd = q.B_b.template head<Dim>().dot(d);  // B.r
                 const Real Ban = Bad * rinv, Bbn = Bbd * rinv;
                 const Real Bb2 = q.B_b.squaredNorm();
-                q.cf_a = detail::fast_speed(q.cs_a * q.cs_a, Ba2 * q.inv_rho_a, Bad, r2, rinv, q.inv_rho_a);
-                q.cf_b = detail::fast_speed(q.cs_b * q.cs_b, Bb2 * q.inv_rho_b, Bbd, r2, rinv, q.inv_rho_b);
+                q.cf_a = detail::fast_speed(cs2_a, Ba2 * q.inv_rho_a, Bad, r2, rinv, q.inv_rho_a);
+                q.cf_b = detail::fast_speed(cs2_b, Bb2 * q.inv_rho_b, Bbd, r2, rinv, q.inv_rho_b);
                 const Real fa = q.Fa * inv_OmRho2_a, fb = q.Fb * inv_OmRho2_b;
                 const Vec<VDim, Real> B_ab = q.B_a - q.B_b;
                 // Maxwell stress S.rhat = -(P + B^2/2) rhat + B (B.rhat)

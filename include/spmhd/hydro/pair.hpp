@@ -19,10 +19,12 @@ struct Pair {
     Real Wa;                 ///< W(r_ab, h_a)
     Real m_b;
     Real h_a, h_b, rho_a, rho_b, Omega_a, Omega_b, P_a, P_b, cs_a, cs_b, u_a, u_b, alpha_a, alpha_b;
-    Real divv_b;             ///< div v of the neighbour (Cullen & Dehnen's R_a)
+    Real divv_sign_b;        ///< the sign of the neighbour's div v, -1 (div v < 0) or +1 (Cullen & Dehnen's R_a)
     Real cf_a, cf_b;         ///< wave speed along rhat: sound speed (hydro) or fast magnetosonic speed (MHD)
     Vec<VDim, Real> B_a, B_b;  ///< magnetic fields (MHD; zero in hydro)
     Real alphaB_a, alphaB_b; ///< artificial-resistivity parameters (MHD)
+    // (In MHD in double precision the force loop gives alpha and alpha_B rounded to 20 bits of mantissa, for a as for
+    // b: hydro/neighbour_record.hpp.)
     /// 1/(Omega rho) and 1/rho of each particle, so that the pair terms multiply instead of divide (a division
     /// costs ~10 multiplications in a vectorised loop); set_reciprocals() fills them from rho and Omega.
     Real inv_OmRho_a, inv_OmRho_b, inv_rho_a, inv_rho_b;

@@ -56,7 +56,7 @@ PairCase<Dim> random_pair(std::mt19937_64& rng) {
     p.cf_a = p.cs_a + pos(rng); p.cf_b = p.cs_b + pos(rng);
     p.alpha_a = pos(rng); p.alpha_b = pos(rng);
     p.alphaB_a = pos(rng); p.alphaB_b = pos(rng);
-    p.divv_b = uni(rng);
+    p.divv_sign_b = uni(rng) < 0 ? -1.0 : 1.0;
     for (int k = 0; k < VDim; ++k) { p.B_a[k] = uni(rng); p.B_b[k] = uni(rng); }
     p.set_reciprocals();
     // the same pair seen from b: every a/b quantity swapped, rhat and v_ab reversed (so v_ab.rhat is unchanged)

@@ -60,6 +60,17 @@ TEST_CASE("ideal gas", "[eos]") {
     }
     const auto thf = e.evaluate(2.0f, 3.0f);
     CHECK(thf.P == Approx(2.4f));
+    // PressureFromEnergy: the force loop's P and cs^2 are evaluate's, to the bit
+    STATIC_REQUIRE(PressureFromEnergy<IdealGas> && !PressureFromEnergy<Isothermal> && !PressureFromEnergy<Polytropic>);
+    for (const double g : {1.1, 1.4, 5.0 / 3.0, 2.0})
+        for (const double rho : {1e-3, 0.37, 1.0, 7.0, 1e4})
+            for (const double u : {0.0, 1e-5, 0.33, 1.5, 1e3}) {
+                const IdealGas eg{g};
+                const auto t = eg.evaluate(rho, u);
+                CHECK(eg.pressure(rho, u) == t.P);
+                CHECK(std::sqrt(eg.sound_speed_squared(rho, u)) == t.cs);
+                CHECK(eg.sound_speed_squared(rho, u) == Approx(g * t.P / rho).epsilon(1e-14).margin(1e-300));
+            }
     CHECK_NOTHROW(IdealGas{}.validate());
     require_throws_naming(IdealGas{1.0}, "gamma");
     require_throws_naming(IdealGas{0.5}, "gamma");
