@@ -64,8 +64,9 @@ struct NeighbourRecord {
                                  B = derived ? P : cs + 1, psi = B + 3, D = psi + 1;
     static constexpr std::size_t fields = Phys::nonideal_in_force_loop ? D + 3 : Phys::magnetic ? psi + 1 : B;
     /// Records start every 8 numbers (64 bytes: 8 doubles) on a cache-line-aligned array, so that each of the
-    /// transpose's 64-byte loads lies in one cache line.  (Every 4 numbers, half of the MHD records, 20 numbers, began
-    /// mid-line and their loads straddled two lines: the force phase took 1.5-2.4% longer at 32^3, 64^3 and 1000:1.)
+    /// transpose's 64-byte loads lies in one cache line.  (Every 4 numbers, half of the MHD records, then 20 numbers,
+    /// began mid-line and their loads straddled two lines: the force phase took 1.5-2.4% longer at 32^3, 64^3 and
+    /// 1000:1.)
     static constexpr std::size_t stride = (fields + 7) / 8 * 8;
 
     template <int Dim, int VDim>
