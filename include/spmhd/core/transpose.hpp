@@ -73,6 +73,36 @@ inline void transpose8x4(const __m512d z[4], __m512d c[4]) noexcept {
     c[1] = _mm512_permutex2var_pd(t[1], even, t[3]);
     c[3] = _mm512_permutex2var_pd(t[1], odd, t[3]);
 }
+
+/// gather_transpose for doubles with AVX-512: each group of 8 records loaded 8 fields at a time and transposed in
+/// registers, a last block of 1 to 4 fields 4 at a time.  Fields > 0: that many fields, known to the compiler (the
+/// blocks unrolled, no test per store); Fields == 0: `fields_at_run_time`.
+template <std::size_t Fields, class Index>
+[[gnu::always_inline]] inline void gather_transpose_avx512(const double* records, std::size_t stride, const Index* index,
+                                                           std::size_t count, std::size_t fields_at_run_time,
+                                                           double* const* columns) noexcept {
+    const std::size_t fields = Fields > 0 ? Fields : fields_at_run_time;
+    for (std::size_t j0 = 0; j0 < count; j0 += 8) {
+        const double* row[8];
+        for (std::size_t l = 0; l < 8; ++l)  // a partial last group repeats its first record
+            row[l] = records + static_cast<std::size_t>(index[j0 + l < count ? j0 + l : j0]) * stride;
+        std::size_t k0 = 0;
+        for (; k0 + 4 < fields; k0 += 8) {  // blocks of 8 fields while more than 4 remain
+            __m512d r[8], c[8];
+            for (std::size_t l = 0; l < 8; ++l) r[l] = _mm512_loadu_pd(row[l] + k0);
+            transpose8x8(r, c);
+            for (std::size_t k = 0; k < 8 && k0 + k < fields; ++k) _mm512_storeu_pd(columns[k0 + k] + j0, c[k]);
+        }
+        if (k0 < fields) {  // the last 1 to 4 fields
+            __m512d z[4], c[4];
+            for (std::size_t l = 0; l < 4; ++l)  // record l's 4 fields in the low half, record l + 4's above
+                z[l] = _mm512_mask_broadcast_f64x4(_mm512_maskz_loadu_pd(0x0F, row[l] + k0), 0xF0,
+                                                   _mm256_loadu_pd(row[l + 4] + k0));
+            transpose8x4(z, c);
+            for (std::size_t k = 0; k < 4 && k0 + k < fields; ++k) _mm512_storeu_pd(columns[k0 + k] + j0, c[k]);
+        }
+    }
+}
 #endif
 }  // namespace detail
 
@@ -83,27 +113,17 @@ void gather_transpose(const Real* records, std::size_t stride, const Index* inde
                       std::size_t fields, Real* const* columns) noexcept {
 #if defined(SPMHD_TRANSPOSE_AVX512)
     if constexpr (std::is_same_v<Real, double>) {
-        for (std::size_t j0 = 0; j0 < count; j0 += 8) {
-            const Real* row[8];
-            for (std::size_t l = 0; l < 8; ++l)  // a partial last group repeats its first record
-                row[l] = records + static_cast<std::size_t>(index[j0 + l < count ? j0 + l : j0]) * stride;
-            std::size_t k0 = 0;
-            for (; k0 + 4 < fields; k0 += 8) {  // blocks of 8 fields while more than 4 remain
-                __m512d r[8], c[8];
-                for (std::size_t l = 0; l < 8; ++l) r[l] = _mm512_loadu_pd(row[l] + k0);
-                detail::transpose8x8(r, c);
-                for (std::size_t k = 0; k < 8 && k0 + k < fields; ++k) _mm512_storeu_pd(columns[k0 + k] + j0, c[k]);
-            }
-            if (k0 < fields) {  // the last 1 to 4 fields
-                __m512d z[4], c[4];
-                for (std::size_t l = 0; l < 4; ++l)  // record l's 4 fields in the low half, record l + 4's above
-                    z[l] = _mm512_mask_broadcast_f64x4(_mm512_maskz_loadu_pd(0x0F, row[l] + k0), 0xF0,
-                                                       _mm256_loadu_pd(row[l + 4] + k0));
-                detail::transpose8x4(z, c);
-                for (std::size_t k = 0; k < 4 && k0 + k < fields; ++k) _mm512_storeu_pd(columns[k0 + k] + j0, c[k]);
-            }
+        // the field counts of the force loop's records (hydro/neighbour_record.hpp) known to the compiler: with the
+        // MHD record's 16 the force phase took 0.94 of the time with the count read at run time (scripts/ab-step.sh
+        // at 32^3, 64^3 and 1000:1; the step 0.96)
+        switch (fields) {
+        case 14: return detail::gather_transpose_avx512<14>(records, stride, index, count, fields, columns);
+        case 16: return detail::gather_transpose_avx512<16>(records, stride, index, count, fields, columns);
+        case 18: return detail::gather_transpose_avx512<18>(records, stride, index, count, fields, columns);
+        case 19: return detail::gather_transpose_avx512<19>(records, stride, index, count, fields, columns);
+        case 21: return detail::gather_transpose_avx512<21>(records, stride, index, count, fields, columns);
+        default: return detail::gather_transpose_avx512<0>(records, stride, index, count, fields, columns);
         }
-        return;
     }
 #endif
     detail::gather_transpose_scalar(records, stride, index, count, fields, columns);
