@@ -112,21 +112,24 @@ template <class Real, class Index>
 void gather_transpose(const Real* records, std::size_t stride, const Index* index, std::size_t count,
                       std::size_t fields, Real* const* columns) noexcept {
 #if defined(SPMHD_TRANSPOSE_AVX512)
-    if constexpr (std::is_same_v<Real, double>) {
-        // the field counts of the force loop's records (hydro/neighbour_record.hpp) known to the compiler: with the
-        // MHD record's 16 the force phase took 0.94 of the time with the count read at run time (scripts/ab-step.sh
-        // at 32^3, 64^3 and 1000:1; the step 0.96)
-        switch (fields) {
-        case 14: return detail::gather_transpose_avx512<14>(records, stride, index, count, fields, columns);
-        case 16: return detail::gather_transpose_avx512<16>(records, stride, index, count, fields, columns);
-        case 18: return detail::gather_transpose_avx512<18>(records, stride, index, count, fields, columns);
-        case 19: return detail::gather_transpose_avx512<19>(records, stride, index, count, fields, columns);
-        case 21: return detail::gather_transpose_avx512<21>(records, stride, index, count, fields, columns);
-        default: return detail::gather_transpose_avx512<0>(records, stride, index, count, fields, columns);
-        }
-    }
+    if constexpr (std::is_same_v<Real, double>)
+        return detail::gather_transpose_avx512<0>(records, stride, index, count, fields, columns);
 #endif
     detail::gather_transpose_scalar(records, stride, index, count, fields, columns);
+}
+
+/// gather_transpose with Fields > 0 fields known to the compiler: the blocks unrolled, no test per store.  (The force
+/// loop's records, hydro/neighbour_record.hpp: with the MHD record's 16 fields the force phase took 0.94 of the time
+/// with the count read at run time, scripts/ab-step.sh at 32^3, 64^3 and 1000:1; the step 0.95-0.96.)
+template <std::size_t Fields, class Real, class Index>
+void gather_transpose(const Real* records, std::size_t stride, const Index* index, std::size_t count,
+                      Real* const* columns) noexcept {
+    static_assert(Fields > 0, "spmhd::simd::gather_transpose<Fields>: Fields must be positive");
+#if defined(SPMHD_TRANSPOSE_AVX512)
+    if constexpr (std::is_same_v<Real, double>)
+        return detail::gather_transpose_avx512<Fields>(records, stride, index, count, Fields, columns);
+#endif
+    detail::gather_transpose_scalar(records, stride, index, count, Fields, columns);
 }
 
 }  // namespace spmhd::simd

@@ -185,11 +185,11 @@ ForceStats compute_forces(const Phys& phys, const Box<Dim, Real>& box, ParticleD
         if (nb_fields.size() < Rec::fields * field_stride) nb_fields.resize(Rec::fields * field_stride);
         Real* f[Rec::fields];  // f[field][j]: field of neighbour j
         for (std::size_t c = 0; c < Rec::fields; ++c) f[c] = nb_fields.data() + c * field_stride;
-        simd::gather_transpose(records, Rec::stride, nb1, n1, Rec::fields, f);
+        simd::gather_transpose<Rec::fields>(records, Rec::stride, nb1, n1, f);
         if (n2 > 0) {
             Real* f2[Rec::fields];
             for (std::size_t c = 0; c < Rec::fields; ++c) f2[c] = f[c] + n1;
-            simd::gather_transpose(records, Rec::stride, nb2, n2, Rec::fields, f2);
+            simd::gather_transpose<Rec::fields>(records, Rec::stride, nb2, n2, f2);
             for (std::size_t j = n1 + (n2 + 7) / 8 * 8; j < stride; ++j)
                 for (std::size_t c = 0; c < Rec::fields; ++c) f[c][j] = f[c][count - 1];
         }

@@ -24,7 +24,7 @@ Real cleaning_psi(const ParticleData<Dim, VDim, Real>& ps, index_t a) noexcept {
     else return Real(0);
 }
 
-/// alpha rounded to its leading 32 bits (sign, exponent and 20 bits of mantissa, to nearest: relative error at most
+/// x rounded to its leading 32 bits (sign, exponent and 20 bits of mantissa, to nearest: relative error at most
 /// 2^-21): what a record's packed switch word gives back, and what the force loop takes for particle a's own switches,
 /// so that both sides of a pair read the same values and the pair terms stay antisymmetric.
 inline double round_to_32_bits(double x) noexcept {
