@@ -58,6 +58,8 @@ std::string h_failure_message(index_t a, const Vec<Dim, Real>& xa, int iteration
 /// the group's bounding box [lo, hi], with its position, mass and velocity.  In a periodic direction (`image`) each
 /// pair takes the minimum image.  A member's near list (role near: keep_within) holds instead of the positions their
 /// separations from the member and the scratch of its kernel passes; only the columns of its role are allocated.
+/// Where every particle has the same mass (equal_masses, as most SPH set-ups have it) the mass column is not filled:
+/// each compaction then copies one column fewer (the density phase ~0.97 at 64^3).
 template <int Dim, class Real>
 struct Candidates {
     /// A source of candidates (a cluster's, a group's or a particle's own: positions), or a member's near list.
@@ -76,6 +78,8 @@ struct Candidates {
     line_aligned_vector<Real> r2_kept;  ///< scratch: the squared distances of a member's gather list (emit)
     std::vector<std::pair<std::size_t, std::size_t>> runs;  ///< scratch of collect_candidates: slot ranges
     std::array<bool, Dim> image{};
+    bool equal_masses = false;  ///< every candidate's mass is `mass`, and the m column is not filled
+    Real mass = 0;
     Real radius = 0;
     Vec<Dim, Real> lo, hi;
     std::size_t count = 0;
@@ -128,35 +132,50 @@ private:
 };
 
 /// The particles' mass and velocity in the tree's slot order, so that the candidates are copied from contiguous
-/// memory (positions: Tree::sorted_x).
+/// memory (positions: Tree::sorted_x).  Where every particle has the same mass (bitwise), `m` is null and `mass`
+/// that mass.
 template <int Dim, class Real>
 struct SlotFields {
     const Real* m = nullptr;
     std::array<const Real*, Dim> v{};
+    bool equal_masses = false;
+    Real mass = 0;
 
     /// Fill the columns in `scratch` (room for (1 + Dim) n elements), which they then view.
     template <int VDim>
     void fill(const neighbours::Tree<Dim, Real>& tree, const ParticleData<Dim, VDim, Real>& ps, Real* scratch) {
         const std::size_t n = static_cast<std::size_t>(ps.size());
+        equal_masses = n > 0 && (ps.m == ps.m[0]).all();
+        mass = n > 0 ? ps.m[0] : Real(0);
         Real* const mm = scratch;
         std::array<Real*, Dim> vv;
         for (std::size_t k = 0; k < Dim; ++k) vv[k] = scratch + (1 + k) * n;
         const index_t* order = tree.order();
+        const bool copy_m = !equal_masses;
 #pragma omp parallel for schedule(static)
         for (std::size_t j = 0; j < n; ++j) {
             const index_t b = order[j];
-            mm[j] = ps.m[b];
+            if (copy_m) mm[j] = ps.m[b];
             for (int k = 0; k < Dim; ++k) vv[static_cast<std::size_t>(k)][j] = ps.v(b, k);
         }
-        m = mm;
+        m = equal_masses ? nullptr : mm;
         for (std::size_t k = 0; k < Dim; ++k) v[k] = vv[k];
     }
 };
 
+/// The columns in[C] with the mass column ms put first (the compactions' column lists where the masses differ).
+template <class T, std::size_t C>
+std::array<T, 1 + C> mass_first(T ms, const std::array<T, C>& cols) noexcept {
+    std::array<T, 1 + C> all;
+    all[0] = ms;
+    for (std::size_t c = 0; c < C; ++c) all[1 + c] = cols[c];
+    return all;
+}
+
 /// Append to c the particles of one contiguous range of `len` (positions xs, indices, masses ms, velocities vs) whose
 /// minimum image (in c.image's directions) lies within sqrt(rr) of the box (centre, half): the distance test and the
 /// compaction of the particles that pass in one pass (simd::compress_within_box).  c must have room for c.count + len
-/// (Candidates::reserve).
+/// (Candidates::reserve).  ms null: c.equal_masses, and no mass is copied.
 template <int Dim, class Real>
 void append_within(const Box<Dim, Real>& box, const Vec<Dim, Real>& centre, const Vec<Dim, Real>& half, Real rr,
                    std::size_t len, const std::type_identity_t<std::array<const Real*, Dim>>& xs, const index_t* index,
@@ -171,18 +190,21 @@ void append_within(const Box<Dim, Real>& box, const Vec<Dim, Real>& centre, cons
         period[k] = L[k], half_period[k] = half_L[k];
     }
     const std::size_t n = c.count;
-    std::array<const Real*, 1 + 2 * D> in;  // m, x, v
-    std::array<Real*, 1 + 2 * D> out;
-    in[0] = ms;
-    out[0] = c.m.data() + n;
+    std::array<const Real*, 2 * D> in;  // x, v (and m first where the masses differ)
+    std::array<Real*, 2 * D> out;
     for (std::size_t k = 0; k < D; ++k) {
-        in[1 + k] = xs[k];
-        in[1 + D + k] = vs[k];
-        out[1 + k] = c.x[k].data() + n;
-        out[1 + D + k] = c.v[k].data() + n;
+        in[k] = xs[k];
+        in[D + k] = vs[k];
+        out[k] = c.x[k].data() + n;
+        out[D + k] = c.v[k].data() + n;
     }
-    c.count = n + simd::compress_within_box<Dim>(xs, ck, hk, period, half_period, rr, index, in, len,
-                                                 c.index.data() + n, out);
+    // (two calls, not one in a lambda for both: GCC 12 then kept the compaction out of line, density phase 1.11)
+    if (ms == nullptr)
+        c.count = n + simd::compress_within_box<Dim>(xs, ck, hk, period, half_period, rr, index, in, len,
+                                                     c.index.data() + n, out);
+    else
+        c.count = n + simd::compress_within_box<Dim>(xs, ck, hk, period, half_period, rr, index, mass_first(ms, in),
+                                                     len, c.index.data() + n, mass_first(c.m.data() + n, out));
 }
 
 /// The periodic directions among `image` in which the query region, the box [lo, hi] widened by `radius`, reaches
@@ -218,6 +240,7 @@ bool collect_candidates(const neighbours::Tree<Dim, Real>& tree, const Box<Dim, 
                         const Vec<Dim, Real>& lo, const Vec<Dim, Real>& hi, Real radius, Candidates<Dim, Real>& c,
                         std::size_t limit = std::numeric_limits<std::size_t>::max()) {
     begin_candidates(lo, hi, radius, c);
+    c.equal_masses = slots.equal_masses, c.mass = slots.mass;
     c.runs.clear();
     std::size_t total = 0;
     tree.for_each_cell(lo, hi, radius, [&](std::size_t first, std::size_t last, const std::array<Real, Dim>&,
@@ -237,7 +260,8 @@ bool collect_candidates(const neighbours::Tree<Dim, Real>& tree, const Box<Dim, 
             xs[static_cast<std::size_t>(k)] = tree.sorted_x(k) + first;
             vs[static_cast<std::size_t>(k)] = slots.v[static_cast<std::size_t>(k)] + first;
         }
-        append_within(box, centre, half, radius * radius, last - first, xs, tree.order() + first, slots.m + first, vs, c);
+        append_within(box, centre, half, radius * radius, last - first, xs, tree.order() + first,
+                      slots.m ? slots.m + first : nullptr, vs, c);
     }
     return true;
 }
@@ -249,6 +273,7 @@ void filter_candidates(const Candidates<Dim, Real>& from, const Box<Dim, Real>& 
                        const Vec<Dim, Real>& hi, Real radius, Candidates<Dim, Real>& c) {
     begin_candidates(lo, hi, radius, c);
     c.image = images_reached(box, lo, hi, radius, from.image);
+    c.equal_masses = from.equal_masses, c.mass = from.mass;
     c.reserve(from.size());
     std::array<const Real*, Dim> xs, vs;
     for (std::size_t k = 0; k < static_cast<std::size_t>(Dim); ++k) {
@@ -256,12 +281,14 @@ void filter_candidates(const Candidates<Dim, Real>& from, const Box<Dim, Real>& 
         vs[k] = from.v[k].data();
     }
     const Vec<Dim, Real> centre = Real(0.5) * (lo + hi), half = Real(0.5) * (hi - lo);
-    append_within(box, centre, half, radius * radius, from.size(), xs, from.index.data(), from.m.data(), vs, c);
+    append_within(box, centre, half, radius * radius, from.size(), xs, from.index.data(),
+                  from.equal_masses ? nullptr : from.m.data(), vs, c);
 }
 
-/// Fill near with the candidates of `from` closer than `reach` to x_a, with their separations from x_a: index, mass,
-/// r2 = |r_ab|^2, d = r_ab (minimum image in from's image directions) and velocity, in from's order (positions are
-/// not copied).  One pass (simd::compress_within): the separations of all of from's candidates are not stored.
+/// Fill near with the candidates of `from` closer than `reach` to x_a, with their separations from x_a: index, mass
+/// (unless from.equal_masses), r2 = |r_ab|^2, d = r_ab (minimum image in from's image directions) and velocity, in
+/// from's order (positions are not copied).  One pass (simd::compress_within): the separations of all of from's
+/// candidates are not stored.
 /// reach must not exceed from's radius, and x_a must lie in from's box, so that near holds every particle within
 /// reach of x_a.
 template <int Dim, class Real>
@@ -269,6 +296,7 @@ void keep_within(const Box<Dim, Real>& box, const Candidates<Dim, Real>& from, c
                  Candidates<Dim, Real>& near) {
     begin_candidates(xa, xa, reach, near);
     near.image = images_reached(box, xa, xa, reach, from.image);
+    near.equal_masses = from.equal_masses, near.mass = from.mass;
     near.reserve(from.size());
     constexpr std::size_t D = static_cast<std::size_t>(Dim);
     Real L[Dim], half_L[Dim];
@@ -276,16 +304,20 @@ void keep_within(const Box<Dim, Real>& box, const Candidates<Dim, Real>& from, c
     std::array<Real, D> p, period, half_period;
     std::array<const Real*, D> x;
     std::array<Real*, D> d;
-    std::array<const Real*, 1 + D> in;  // m, v
-    std::array<Real*, 1 + D> out;
-    in[0] = from.m.data(), out[0] = near.m.data();
+    std::array<const Real*, D> in;  // v (and m first where the masses differ)
+    std::array<Real*, D> out;
     for (std::size_t k = 0; k < D; ++k) {
         p[k] = xa[static_cast<int>(k)], period[k] = L[k], half_period[k] = half_L[k];
         x[k] = from.x[k].data(), d[k] = near.d[k].data();
-        in[1 + k] = from.v[k].data(), out[1 + k] = near.v[k].data();
+        in[k] = from.v[k].data(), out[k] = near.v[k].data();
     }
-    near.count = simd::compress_within<Dim>(x, p, period, half_period, reach * reach, from.index.data(), in,
-                                            from.size(), near.index.data(), near.r2.data(), d, out);
+    if (from.equal_masses)
+        near.count = simd::compress_within<Dim>(x, p, period, half_period, reach * reach, from.index.data(), in,
+                                                from.size(), near.index.data(), near.r2.data(), d, out);
+    else
+        near.count = simd::compress_within<Dim>(x, p, period, half_period, reach * reach, from.index.data(),
+                                                mass_first(from.m.data(), in), from.size(), near.index.data(),
+                                                near.r2.data(), d, mass_first(near.m.data(), out));
 }
 }  // namespace detail
 
@@ -437,11 +469,11 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
                 struct Sums {
                     Real fsum = 0, gsum = 0;  // sum m_b f(q), sum m_b (d f + q f')
                 };
-                auto evaluate = [&](Real h_eval) {
+                // (mass_of(j): m_b, from the column or, for equal masses, the one mass: the same bits either way)
+                auto pass = [&](Real h_eval, auto mass_of) {
                     const std::size_t nc = near.size();
                     const Real hinv = Real(1) / h_eval;
                     const Real* r2 = near.r2.data();
-                    const Real* mb = near.m.data();
                     Real* wb = near.w.data();
                     Real fsum = 0, gsum = 0;
                     SPMHD_SIMD(reduction(+ : fsum, gsum))
@@ -449,11 +481,20 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
                         const Real r = std::sqrt(r2[j]);
                         const Real q = r * hinv;
                         const Real f = K::template f<Dim>(q), df = K::template df<Dim>(q);
-                        fsum += mb[j] * f;
-                        gsum += mb[j] * (Real(Dim) * f + q * df);
-                        wb[j] = r > 0 ? mb[j] * df / r : Real(0);
+                        const Real mb = mass_of(j);
+                        fsum += mb * f;
+                        gsum += mb * (Real(Dim) * f + q * df);
+                        wb[j] = r > 0 ? mb * df / r : Real(0);
                     }
                     return Sums{fsum, gsum};
+                };
+                auto evaluate = [&](Real h_eval) {
+                    if (near.equal_masses) {
+                        const Real mass = near.mass;
+                        return pass(h_eval, [mass](std::size_t) { return mass; });
+                    }
+                    const Real* mb = near.m.data();
+                    return pass(h_eval, [mb](std::size_t j) { return mb[j]; });
                 };
                 // sum_b m_b F_ab/r (v_a - v_b)^i r_ab^k over the candidates, from near.w of the last evaluate()
                 const Vec<VDim, Real> va = ps.vel(a);

@@ -218,3 +218,50 @@ TEST_CASE("a query takes no minimum image where it cannot reach the periodic bou
     CHECK(narrowed < 400);   // and queries across the boundary kept their images
     CHECK(kept_some > 300);
 }
+
+TEST_CASE("equal masses take a path that copies no mass column, with the same bits as the general one",
+          "[density]") {
+    // A jittered 3D lattice in a shear flow, every mass equal (the fast path), against the same particles with one
+    // mass changed in its last bits (the general path for all).  Every particle out of that one's reach sums the same
+    // masses over the same candidates, so its h, rho, Omega, velocity gradient and gather list must agree bit for bit.
+    using Phys = spmhd::Hydro<3, spmhd::kernel::CubicSpline, spmhd::eos::IdealGas>;
+    auto sys = spmhd::test::periodic_lattice(
+        Phys{}, 12, 0.3, [](const spmhd::Vec<3>& x) { return spmhd::Vec<3>(std::sin(6.28 * x[1]), 0.3 * x[0], 0.0); },
+        [](const auto&) { return 1.0; });
+    const auto& box = sys.box();
+    const auto& phys = sys.physics();
+    auto equal = sys.particles();
+    auto unequal = equal;
+    const spmhd::index_t changed = 100;
+    unequal.m[changed] *= 1.0 + 0x1p-40;
+    REQUIRE(unequal.m[changed] != equal.m[changed]);
+    auto solve = [&](spmhd::ParticleData<3, 3>& ps) {
+        spmhd::neighbours::Tree<3> tree;
+        tree.build(box, ps.x);
+        spmhd::neighbours::CsrList gather;
+        spmhd::hydro::compute_density<spmhd::kernel::CubicSpline>(box, ps, tree, phys.hfact, phys.h_tolerance,
+                                                                   phys.max_h_iterations, false, &gather);
+        return gather;
+    };
+    const auto list_equal = solve(equal), list_unequal = solve(unequal);
+    const double R = spmhd::kernel::CubicSpline::support;
+    int compared = 0, mismatched = 0, near_changed_differ = 0;
+    for (spmhd::index_t a = 0; a < equal.size(); ++a) {
+        spmhd::Vec<3> d = equal.pos(a) - equal.pos(changed);
+        box.minimum_image(d);
+        const bool same = equal.h[a] == unequal.h[a] && equal.rho[a] == unequal.rho[a] &&
+                          equal.omega[a] == unequal.omega[a] && equal.divv[a] == unequal.divv[a] &&
+                          equal.shear2[a] == unequal.shear2[a] &&
+                          std::equal(list_equal.begin(a), list_equal.end(a), list_unequal.begin(a),
+                                     list_unequal.end(a));
+        if (d.norm() > 1.1 * R * std::max(equal.h[a], unequal.h[a])) {
+            ++compared;
+            mismatched += same ? 0 : 1;
+        } else {
+            near_changed_differ += same ? 0 : 1;
+        }
+    }
+    CHECK(compared > 1600);
+    CHECK(mismatched == 0);
+    CHECK(near_changed_differ > 0);  // the changed mass was seen where it is in reach
+}
