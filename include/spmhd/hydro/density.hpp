@@ -138,24 +138,22 @@ template <int Dim, class Real>
 struct SlotFields {
     const Real* m = nullptr;
     std::array<const Real*, Dim> v{};
-    bool equal_masses = false;
     Real mass = 0;
 
     /// Fill the columns in `scratch` (room for (1 + Dim) n elements), which they then view.
     template <int VDim>
     void fill(const neighbours::Tree<Dim, Real>& tree, const ParticleData<Dim, VDim, Real>& ps, Real* scratch) {
         const std::size_t n = static_cast<std::size_t>(ps.size());
-        equal_masses = n > 0 && (ps.m == ps.m[0]).all();
+        const bool equal_masses = n > 0 && (ps.m == ps.m[0]).all();
         mass = n > 0 ? ps.m[0] : Real(0);
         Real* const mm = scratch;
         std::array<Real*, Dim> vv;
         for (std::size_t k = 0; k < Dim; ++k) vv[k] = scratch + (1 + k) * n;
         const index_t* order = tree.order();
-        const bool copy_m = !equal_masses;
 #pragma omp parallel for schedule(static)
         for (std::size_t j = 0; j < n; ++j) {
             const index_t b = order[j];
-            if (copy_m) mm[j] = ps.m[b];
+            if (!equal_masses) mm[j] = ps.m[b];
             for (int k = 0; k < Dim; ++k) vv[static_cast<std::size_t>(k)][j] = ps.v(b, k);
         }
         m = equal_masses ? nullptr : mm;
@@ -240,7 +238,7 @@ bool collect_candidates(const neighbours::Tree<Dim, Real>& tree, const Box<Dim, 
                         const Vec<Dim, Real>& lo, const Vec<Dim, Real>& hi, Real radius, Candidates<Dim, Real>& c,
                         std::size_t limit = std::numeric_limits<std::size_t>::max()) {
     begin_candidates(lo, hi, radius, c);
-    c.equal_masses = slots.equal_masses, c.mass = slots.mass;
+    c.equal_masses = slots.m == nullptr, c.mass = slots.mass;
     c.runs.clear();
     std::size_t total = 0;
     tree.for_each_cell(lo, hi, radius, [&](std::size_t first, std::size_t last, const std::array<Real, Dim>&,
