@@ -144,16 +144,19 @@ struct SlotFields {
     template <int VDim>
     void fill(const neighbours::Tree<Dim, Real>& tree, const ParticleData<Dim, VDim, Real>& ps, Real* scratch) {
         const std::size_t n = static_cast<std::size_t>(ps.size());
-        const bool equal_masses = n > 0 && (ps.m == ps.m[0]).all();
         mass = n > 0 ? ps.m[0] : Real(0);
         Real* const mm = scratch;
         std::array<Real*, Dim> vv;
         for (std::size_t k = 0; k < Dim; ++k) vv[k] = scratch + (1 + k) * n;
         const index_t* order = tree.order();
-#pragma omp parallel for schedule(static)
+        // every mass compared with the first one in the copy's own parallel pass (a NaN compares unequal: the
+        // general path), not in a serial pass before it
+        bool equal_masses = true;
+#pragma omp parallel for schedule(static) reduction(&& : equal_masses)
         for (std::size_t j = 0; j < n; ++j) {
             const index_t b = order[j];
-            if (!equal_masses) mm[j] = ps.m[b];
+            mm[j] = ps.m[b];
+            equal_masses = equal_masses && ps.m[b] == mass;
             for (int k = 0; k < Dim; ++k) vv[static_cast<std::size_t>(k)][j] = ps.v(b, k);
         }
         m = equal_masses ? nullptr : mm;
