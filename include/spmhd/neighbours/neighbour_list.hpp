@@ -518,6 +518,18 @@ void extra_pairs(const List& g, const Box<Dim, Real>& box, const Eigen::Array<Re
         for (index_t a = lo; a < hi; ++a) {
             const list_index_t* nb = g.begin(a);
             const std::size_t count = g.count(a);
+            // The entries and tags of the row 4 ahead, towards L1: the rows are visited in index order but lie in
+            // the pool in the density pass's order, so the hardware prefetcher loses the stream at each row
+            // (scripts/ab-step.sh, neighbour phase 0.906 and 0.912 at 64^3, 0.915 at 32^3, 0.949 at 1000:1; 2 or 8
+            // rows ahead 0.937 and 0.927; h_b prefetched as well 0.969)
+            if (tagged && a + 4 < hi) {
+                const list_index_t* nb_ahead = g.begin(a + 4);
+                const std::size_t count_ahead = g.count(a + 4);
+                const std::uint8_t* tags_ahead = tags_of(a + 4);
+                for (std::size_t j = 0; j < count_ahead; j += 64 / sizeof(list_index_t))
+                    __builtin_prefetch(nb_ahead + j);
+                for (std::size_t j = 0; j < count_ahead; j += 64) __builtin_prefetch(tags_ahead + j);
+            }
             Real xa[Dim];
             for (int k = 0; k < Dim; ++k) xa[k] = xk[k][a];
             auto outside_b = [&](list_index_t b) {  // the exact test: r2_ab as b's own density pass saw it
