@@ -120,10 +120,17 @@ ForceStats compute_forces(const Phys& phys, const Box<Dim, Real>& box, ParticleD
             if constexpr (Phys::magnetic) { ps.dBevol.row(a).setZero(); ps.dpsi[a] = 0; }
             continue;
         }
+        // a's own fields from its record where it has them (the same numbers as the columns, the switches rounded
+        // as own_switch rounds them): a line or two that its neighbours' loops have usually just read, instead of a
+        // dozen more columns streamed beside the records and the rates (force phase 0.97 at 64^3 and 32^3, 0.965 at
+        // 1000:1, scripts/ab-step.sh; the same bits)
+        const Real* own = records + static_cast<std::size_t>(a) * Rec::stride;
         Pair<Dim, VDim, Real> p;
         p.a = a;
-        p.h_a = ps.h[a]; p.rho_a = ps.rho[a]; p.Omega_a = ps.omega[a]; p.P_a = ps.P[a]; p.cs_a = ps.cs[a];
-        p.u_a = ps.u[a]; p.alpha_a = Rec::own_switch(ps.alpha[a]);
+        p.h_a = ps.h[a]; p.rho_a = own[Rec::rho]; p.Omega_a = own[Rec::omega];
+        if constexpr (Rec::derived) p.P_a = 0, p.cs_a = 0;  // (set below)
+        else p.P_a = own[Rec::P], p.cs_a = own[Rec::cs];
+        p.u_a = own[Rec::u]; p.alpha_a = Rec::record_alpha(own);
         // c_s^2 of a for the fast speed; with Rec::derived P and c_s from (rho, u) as for every neighbour, so that
         // both sides of a pair see the same numbers whatever ps.P and ps.cs hold
         [[maybe_unused]] Real cs2_a = p.cs_a * p.cs_a;
@@ -132,8 +139,10 @@ ForceStats compute_forces(const Phys& phys, const Box<Dim, Real>& box, ParticleD
             cs2_a = phys.eos.sound_speed_squared(p.rho_a, p.u_a);
             p.cs_a = std::sqrt(cs2_a);
         }
-        const Vec<Dim, Real> xa = ps.pos(a);
-        const Vec<VDim, Real> va = ps.vel(a);
+        Vec<Dim, Real> xa;
+        Vec<VDim, Real> va;
+        for (int k = 0; k < Dim; ++k) xa[k] = own[Rec::x + static_cast<std::size_t>(k)];
+        for (int k = 0; k < VDim; ++k) va[k] = own[Rec::v + static_cast<std::size_t>(k)];
         p.Omega_b = p.rho_b = 1;
         p.set_reciprocals();  // a's; b's per pair
         const Real hinv_a = Real(1) / p.h_a;
@@ -148,14 +157,14 @@ ForceStats compute_forces(const Phys& phys, const Box<Dim, Real>& box, ParticleD
         [[maybe_unused]] Vec<Dim, Real> gradpsi_sum = Vec<Dim, Real>::Zero();
         constexpr divb::Kind clean = Phys::divb_kind;
         constexpr bool varspeed = clean == divb::Kind::constrained_varspeed;
-        if constexpr (Phys::magnetic) psi_a = detail::cleaning_psi<Phys>(ps, a);
+        if constexpr (Phys::magnetic) psi_a = own[Rec::psi];  // (detail::cleaning_psi)
         [[maybe_unused]] Mat<VDim, Dim, Real> gradB_sum = Mat<VDim, Dim, Real>::Zero();
         [[maybe_unused]] Vec<3, Real> Da = Vec<3, Real>::Zero();
         if constexpr (Phys::nonideal_in_force_loop)
-            for (int k = 0; k < VDim; ++k) Da[k] = ps.D(a, k);
+            for (int k = 0; k < VDim; ++k) Da[k] = own[Rec::D + static_cast<std::size_t>(k)];
         if constexpr (Phys::magnetic) {
-            p.B_a = ps.mag(a);
-            p.alphaB_a = Rec::own_switch(ps.alphaB[a]);
+            for (int k = 0; k < VDim; ++k) p.B_a[k] = own[Rec::B + static_cast<std::size_t>(k)];
+            p.alphaB_a = Rec::record_alphaB(own);
             Ba2 = p.B_a.squaredNorm();
             rates.vsig = std::sqrt(cs2_a + Ba2 * p.inv_rho_a);
         } else {

@@ -96,6 +96,15 @@ struct NeighbourRecord {
         if constexpr (packed) return unpacked_alphaB(f[alpha][j]);
         else return f[alphaB][j];
     }
+    /// The switches read from one record (a particle's own, as its neighbours read them).
+    static Real record_alpha(const Real* rec) noexcept {
+        if constexpr (packed) return unpacked_alpha(rec[alpha]);
+        else return rec[alpha];
+    }
+    static Real record_alphaB(const Real* rec) noexcept {
+        if constexpr (packed) return unpacked_alphaB(rec[alpha]);
+        else return rec[alphaB];
+    }
     static Real own_switch(Real value) noexcept {
         if constexpr (packed) return round_to_32_bits(value);
         else return value;

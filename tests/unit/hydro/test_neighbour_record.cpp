@@ -127,6 +127,7 @@ TEST_CASE("a neighbour record holds the mass with the sign of div v and the swit
         ps.divv[b] = b % 7 == 0 ? -0.0 : uni(rng);
         ps.alpha[b] = 1.0 + uni(rng);
         ps.alphaB[b] = 0.5 + 0.5 * uni(rng);
+        ps.psi[b] = uni(rng), ps.ch[b] = 2.0 + uni(rng);
         double rec[Rec::stride];
         Rec::fill(ps, b, rec);
         double col[Rec::fields][1];
@@ -137,6 +138,15 @@ TEST_CASE("a neighbour record holds the mass with the sign of div v and the swit
         REQUIRE(Rec::alpha_of(f, 0) == Rec::own_switch(ps.alpha[b]));
         REQUIRE(Rec::alphaB_of(f, 0) == Rec::own_switch(ps.alphaB[b]));
         REQUIRE(rec[Rec::u] == ps.u[b]);
+        // the force loop reads particle a's own fields from its record: the same numbers as its columns
+        REQUIRE(Rec::record_alpha(rec) == Rec::own_switch(ps.alpha[b]));
+        REQUIRE(Rec::record_alphaB(rec) == Rec::own_switch(ps.alphaB[b]));
+        REQUIRE((rec[Rec::rho] == ps.rho[b] && rec[Rec::omega] == ps.omega[b]));
+        for (int k = 0; k < 2; ++k)
+            REQUIRE((rec[Rec::x + static_cast<std::size_t>(k)] == ps.x(b, k) &&
+                     rec[Rec::v + static_cast<std::size_t>(k)] == ps.v(b, k) &&
+                     rec[Rec::B + static_cast<std::size_t>(k)] == ps.B(b, k)));
+        REQUIRE(rec[Rec::psi] == d::cleaning_psi<Dissipative<spmhd::eos::IdealGas>>(ps, b));
     }
 }
 
