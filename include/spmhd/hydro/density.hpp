@@ -395,10 +395,12 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
                      Vec<Dim, Real>::Constant(std::numeric_limits<Real>::lowest()), Real(0)};
             Real hmax = 0;
             for (std::size_t j = first; j < last; ++j) {
-                const index_t a = grid.index_of(j);
-                b.lo = b.lo.cwiseMin(ps.pos(a));
-                b.hi = b.hi.cwiseMax(ps.pos(a));
-                hmax = std::max(hmax, ps.h[a]);
+                for (int k = 0; k < Dim; ++k) {
+                    const Real xk = grid.sorted_x(k)[j];
+                    b.lo[k] = std::min(b.lo[k], xk);
+                    b.hi[k] = std::max(b.hi[k], xk);
+                }
+                hmax = std::max(hmax, ps.h[grid.index_of(j)]);
             }
             b.radius = std::min(margin * R * hmax, half_box);
             return b;
@@ -420,8 +422,14 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
 
             for (std::size_t slot = first; slot < last; ++slot) {
                 const index_t a = grid.index_of(slot);
-                const Vec<Dim, Real> xa = ps.pos(a);
-                const Real m_a = ps.m[a];
+                // a's position, mass and velocity from the slot-ordered copies (the same numbers), read in order
+                // and just read for the candidates, not from the particles' columns in index order
+                Vec<Dim, Real> xa, va;
+                for (int k = 0; k < Dim; ++k) {
+                    xa[k] = grid.sorted_x(k)[slot];
+                    va[k] = slots.v[static_cast<std::size_t>(k)][slot];
+                }
+                const Real m_a = slots.m ? slots.m[slot] : slots.mass;
                 // src: the candidates of a (the group's, or its own where they do not cover its kernel); near: those
                 // of src closer than margin R h to x_a, over which the kernel passes run (in a long run of the
                 // benchmark's flow 64 of the group's ~230 in 3D, whatever the group's shape)
@@ -498,7 +506,6 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
                     return pass(h_eval, [mb](std::size_t j) { return mb[j]; });
                 };
                 // sum_b m_b F_ab/r (v_a - v_b)^i r_ab^k over the candidates, from near.w of the last evaluate()
-                const Vec<VDim, Real> va = ps.vel(a);
                 auto velocity_gradient_sums = [&](Real (&g)[3][3]) {
                     const std::size_t nc = near.size();
                     const std::size_t nd = static_cast<std::size_t>(Dim);
