@@ -87,7 +87,8 @@ struct NeighbourRecord {
         if constexpr (Phys::nonideal_in_force_loop)
             for (int k = 0; k < 3; ++k) rec[D + k] = k < VDim ? ps.D(b, std::min(k, VDim - 1)) : Real(0);
     }
-    /// The switches as the pair terms read them, for a neighbour (its record's word, or words) and for a itself.
+    /// The switches as the pair terms read them: a neighbour's, from its record's word (or words) in the transposed
+    /// columns f[field][j].
     static Real alpha_of(const Real* const* f, std::size_t j) noexcept {
         if constexpr (packed) return unpacked_alpha(f[alpha][j]);
         else return f[alpha][j];
@@ -96,7 +97,7 @@ struct NeighbourRecord {
         if constexpr (packed) return unpacked_alphaB(f[alpha][j]);
         else return f[alphaB][j];
     }
-    /// The switches read from one record (a particle's own, as its neighbours read them).
+    /// The same from one record: particle a's own switches in the force loop, as its neighbours read them.
     static Real record_alpha(const Real* rec) noexcept {
         if constexpr (packed) return unpacked_alpha(rec[alpha]);
         else return rec[alpha];
@@ -105,6 +106,7 @@ struct NeighbourRecord {
         if constexpr (packed) return unpacked_alphaB(rec[alpha]);
         else return rec[alphaB];
     }
+    /// A switch's value as a record holds it (rounded where packed): what alpha_of and record_alpha give back.
     static Real own_switch(Real value) noexcept {
         if constexpr (packed) return round_to_32_bits(value);
         else return value;
