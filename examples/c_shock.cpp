@@ -2,6 +2,8 @@
 // c_shock: the standing, oblique, isothermal C-shock of ambipolar diffusion (Mac Low et al. 1995; Wurster,
 // Price & Ayliffe 2014, section 4.3) in its own frame, started from the semi-analytic profile and held
 // between an inflow and an outflow piston; the particle profile is compared with the exact one at the end.
+// --sts on integrates the ambipolar diffusion by RKL2 super-timestepping (spmhd::SuperTimestepLeapfrog): its explicit
+// step shrinks as h^2, so a fully explicit run costs ~nx^3.
 #include "common/cli.hpp"
 #include "common/run.hpp"
 
@@ -12,10 +14,11 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <type_traits>
 
 namespace {
 
-template <class Physics>
+template <class Stepper, class Physics>
 void run(Physics phys, const cli::Parser& args) {
     spmhd::setup::CShock shock;
     shock.exponent = args.real("ion-exponent", 0, 1);
@@ -39,7 +42,13 @@ void run(Physics phys, const cli::Parser& args) {
         shock.v0, shock.vx(prof.By_downstream()),
         prof.x_at(shock.By0() + 0.9 * (prof.By_downstream() - shock.By0())) -
             prof.x_at(shock.By0() + 0.1 * (prof.By_downstream() - shock.By0())));
-    cli::evolve_and_write(sys, t_end, dir);
+    Stepper stepper;
+    cli::evolve_and_write_with(stepper, sys, t_end, dir);
+    if constexpr (std::is_same_v<Stepper, spmhd::SuperTimestepLeapfrog>)
+        std::printf("super-timestepping (RKL2): %ld force evaluations, %ld diffusion evaluations (%ld super-steps, at "
+                    "most %d stages); a fully explicit run: ~%.0f force evaluations\n",
+                    stepper.force_evaluations(), stepper.diffusion_evaluations(), stepper.super_steps(),
+                    stepper.max_stages_used(), stepper.explicit_steps());
 
     // compare with the steady profile at the particles' positions (the shock frame: no shift expected)
     const auto& ps = sys.particles();
@@ -101,6 +110,7 @@ int main(int argc, char** argv) {
         .option("tend", "3", "end time (the flow crosses the shock in ~ 5)")
         .option("ion-exponent", "0.5", "rho_i = rho^exponent (0: constant ion density)")
         .option("viscosity", "none", "artificial viscosity", {"none", "cullen-dehnen"})
+        .option("sts", "on", "super-timestepping (RKL2) of the ambipolar diffusion (off: explicit)", {"on", "off"})
         .option("out", "out/c_shock", "output directory (created if missing)");
     return cli::run_main(args, [&] {
         if (!args.parse(argc, argv))
@@ -109,9 +119,16 @@ int main(int argc, char** argv) {
         using K = spmhd::kernel::QuinticSpline;
         using E = spmhd::eos::Isothermal;
         using A = ni::Ambipolar<ni::AmbipolarIonDensity>;
-        if (args.str("viscosity") == "none")
-            run(spmhd::MHD<1, K, E, A>{}, args);
+        using AV = spmhd::dissipation::Viscosity<spmhd::switches::CullenDehnen>;
+        using STS = ni::SuperTimestepping;
+        const bool viscous = args.str("viscosity") == "cullen-dehnen", sts = args.str("sts") == "on";
+        if (sts && viscous)
+            run<spmhd::SuperTimestepLeapfrog>(spmhd::MHD<1, K, E, A, AV, STS>{}, args);
+        else if (sts)
+            run<spmhd::SuperTimestepLeapfrog>(spmhd::MHD<1, K, E, A, STS>{}, args);
+        else if (viscous)
+            run<spmhd::Leapfrog>(spmhd::MHD<1, K, E, A, AV>{}, args);
         else
-            run(spmhd::MHD<1, K, E, A, spmhd::dissipation::Viscosity<spmhd::switches::CullenDehnen>>{}, args);
+            run<spmhd::Leapfrog>(spmhd::MHD<1, K, E, A>{}, args);
     });
 }
