@@ -44,11 +44,7 @@ void run(Physics phys, const cli::Parser& args) {
             prof.x_at(shock.By0() + 0.1 * (prof.By_downstream() - shock.By0())));
     Stepper stepper;
     cli::evolve_and_write_with(stepper, sys, t_end, dir);
-    if constexpr (std::is_same_v<Stepper, spmhd::SuperTimestepLeapfrog>)
-        std::printf("super-timestepping (RKL2): %ld force evaluations, %ld diffusion evaluations (%ld super-steps, at "
-                    "most %d stages); a fully explicit run: ~%.0f force evaluations\n",
-                    stepper.force_evaluations(), stepper.diffusion_evaluations(), stepper.super_steps(),
-                    stepper.max_stages_used(), stepper.explicit_steps());
+    if constexpr (std::is_same_v<Stepper, spmhd::SuperTimestepLeapfrog>) cli::print_super_timestepping(stepper);
 
     // compare with the steady profile at the particles' positions (the shock frame: no shift expected)
     const auto& ps = sys.particles();

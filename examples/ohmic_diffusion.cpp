@@ -60,10 +60,7 @@ void run(const cli::Parser& args) {
     std::conditional_t<Sts, spmhd::SuperTimestepLeapfrog, spmhd::Leapfrog> stepper;
     cli::evolve_and_write_with(stepper, sys, args.real("tend", 0, 1e4), dir, write);
     if constexpr (Sts)
-        std::printf("super-timestepping (RKL2): %ld force evaluations, %ld density passes, %ld diffusion evaluations "
-                    "(%ld super-steps, at most %d stages); a fully explicit run: ~%.0f force evaluations\n",
-                    stepper.force_evaluations(), stepper.density_evaluations(), stepper.diffusion_evaluations(),
-                    stepper.super_steps(), stepper.max_stages_used(), stepper.explicit_steps());
+        cli::print_super_timestepping(stepper);
     else
         std::printf("explicit leapfrog: %ld force evaluations\n", stepper.force_evaluations());
     const double rate = sys.time() > 0 ? -std::log(amplitude(sys) / a0) / sys.time() : 0.0;

@@ -339,6 +339,14 @@ void evolve_and_write_with(Stepper& stepper, Sys& sys, double t_end, const std::
                 (end.momentum - start.momentum).norm() / std::max(end.momentum_scale, 1e-300), dir.c_str());
 }
 
+/// One line on what a super-timestepped run took, beside what a fully explicit one would have.
+inline void print_super_timestepping(const spmhd::SuperTimestepLeapfrog& s) {
+    std::printf("super-timestepping (RKL2): %ld force evaluations, %ld density passes, %ld diffusion evaluations "
+                "(%ld super-steps, at most %d stages); a fully explicit run: ~%.0f force evaluations\n",
+                s.force_evaluations(), s.density_evaluations(), s.diffusion_evaluations(), s.super_steps(),
+                s.max_stages_used(), s.explicit_steps());
+}
+
 template <class Sys, class EachStep = spmhd::time::NullObserver>
 void evolve_and_write(Sys& sys, double t_end, const std::string& dir, EachStep&& each_step = {}) {
     spmhd::Leapfrog stepper;
