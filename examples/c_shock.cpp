@@ -18,7 +18,7 @@
 
 namespace {
 
-template <class Stepper, class Physics>
+template <class Physics>
 void run(Physics phys, const cli::Parser& args) {
     spmhd::setup::CShock shock;
     shock.exponent = args.real("ion-exponent", 0, 1);
@@ -42,9 +42,10 @@ void run(Physics phys, const cli::Parser& args) {
         shock.v0, shock.vx(prof.By_downstream()),
         prof.x_at(shock.By0() + 0.9 * (prof.By_downstream() - shock.By0())) -
             prof.x_at(shock.By0() + 0.1 * (prof.By_downstream() - shock.By0())));
-    Stepper stepper;
+    // (the super-timestepped Physics, with nonideal::SuperTimestepping, takes the RKL2 leapfrog)
+    std::conditional_t<Physics::super_timestepping, spmhd::SuperTimestepLeapfrog, spmhd::Leapfrog> stepper;
     cli::evolve_and_write_with(stepper, sys, t_end, dir);
-    if constexpr (std::is_same_v<Stepper, spmhd::SuperTimestepLeapfrog>) cli::print_super_timestepping(stepper);
+    if constexpr (Physics::super_timestepping) cli::print_super_timestepping(stepper);
 
     // compare with the steady profile at the particles' positions (the shock frame: no shift expected)
     const auto& ps = sys.particles();
@@ -119,12 +120,12 @@ int main(int argc, char** argv) {
         using STS = ni::SuperTimestepping;
         const bool viscous = args.str("viscosity") == "cullen-dehnen", sts = args.str("sts") == "on";
         if (sts && viscous)
-            run<spmhd::SuperTimestepLeapfrog>(spmhd::MHD<1, K, E, A, AV, STS>{}, args);
+            run(spmhd::MHD<1, K, E, A, AV, STS>{}, args);
         else if (sts)
-            run<spmhd::SuperTimestepLeapfrog>(spmhd::MHD<1, K, E, A, STS>{}, args);
+            run(spmhd::MHD<1, K, E, A, STS>{}, args);
         else if (viscous)
-            run<spmhd::Leapfrog>(spmhd::MHD<1, K, E, A, AV>{}, args);
+            run(spmhd::MHD<1, K, E, A, AV>{}, args);
         else
-            run<spmhd::Leapfrog>(spmhd::MHD<1, K, E, A>{}, args);
+            run(spmhd::MHD<1, K, E, A>{}, args);
     });
 }
