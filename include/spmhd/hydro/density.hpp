@@ -16,10 +16,13 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
+#include <cstdint>
 #include <limits>
 #include <sstream>
 #include <string>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 // Clang reports every vectorisation hint it cannot honour (-Wpass-failed), e.g. in unoptimised or -O1 builds, where
@@ -233,29 +236,39 @@ void begin_candidates(const Vec<Dim, Real>& lo, const Vec<Dim, Real>& hi, Real r
     c.radius = radius;
 }
 
-/// Fill c with every particle within `radius` of the box [lo, hi]: the tree's leaves near the box (consecutive
-/// slot ranges joined), then append_within for each range.  Returns false, with c empty and nothing copied, when
-/// those leaves hold more than `limit` particles.
-template <int Dim, class Real>
-bool collect_candidates(const neighbours::Tree<Dim, Real>& tree, const Box<Dim, Real>& box, const SlotFields<Dim, Real>& slots,
-                        const Vec<Dim, Real>& lo, const Vec<Dim, Real>& hi, Real radius, Candidates<Dim, Real>& c,
-                        std::size_t limit = std::numeric_limits<std::size_t>::max()) {
-    begin_candidates(lo, hi, radius, c);
-    c.equal_masses = slots.m == nullptr, c.mass = slots.mass;
-    c.runs.clear();
+/// The slot ranges of the tree's leaves within `radius` of the box [lo, hi] (consecutive ranges joined) into runs;
+/// returns the number of particles in them.
+template <int Dim, class Real, class Slot>
+std::size_t leaf_runs(const neighbours::Tree<Dim, Real>& tree, const Vec<Dim, Real>& lo, const Vec<Dim, Real>& hi,
+                      Real radius, std::vector<std::pair<Slot, Slot>>& runs) {
+    runs.clear();
     std::size_t total = 0;
     tree.for_each_cell(lo, hi, radius, [&](std::size_t first, std::size_t last, const std::array<Real, Dim>&,
-                                           const std::array<bool, Dim>& full) {
-        c.image = full;  // the tree's shift is always 0: minimum image per pair where full
+                                           const std::array<bool, Dim>&) {
         total += last - first;
-        if (!c.runs.empty() && c.runs.back().second == first) c.runs.back().second = last;
-        else c.runs.emplace_back(first, last);
+        if (!runs.empty() && std::size_t(runs.back().second) == first) runs.back().second = Slot(last);
+        else runs.emplace_back(Slot(first), Slot(last));
     });
+    return total;
+}
+
+/// Fill c with the particles of `runs` (slot ranges holding `total` particles) within `radius` of the box [lo, hi]:
+/// append_within for each range.  Returns false, with c empty and nothing copied, when total exceeds `limit`.
+template <int Dim, class Real, class Slot>
+bool candidates_from_runs(const neighbours::Tree<Dim, Real>& tree, const Box<Dim, Real>& box,
+                          const SlotFields<Dim, Real>& slots, const Vec<Dim, Real>& lo, const Vec<Dim, Real>& hi,
+                          Real radius, const std::vector<std::pair<Slot, Slot>>& runs, std::size_t total,
+                          Candidates<Dim, Real>& c, std::size_t limit) {
+    begin_candidates(lo, hi, radius, c);
+    c.equal_masses = slots.m == nullptr, c.mass = slots.mass;
     if (total > limit) return false;
-    c.image = images_reached(box, lo, hi, radius, c.image);
+    std::array<bool, Dim> periodic{};  // (the tree's walks report every periodic direction: minimum image per pair)
+    for (int k = 0; k < Dim; ++k) periodic[static_cast<std::size_t>(k)] = box.periodic[k];
+    c.image = images_reached(box, lo, hi, radius, periodic);
     c.reserve(total);
     const Vec<Dim, Real> centre = Real(0.5) * (lo + hi), half = Real(0.5) * (hi - lo);
-    for (const auto& [first, last] : c.runs) {
+    for (const auto& [run_first, run_last] : runs) {
+        const auto first = std::size_t(run_first), last = std::size_t(run_last);
         std::array<const Real*, Dim> xs, vs;
         for (int k = 0; k < Dim; ++k) {
             xs[static_cast<std::size_t>(k)] = tree.sorted_x(k) + first;
@@ -265,6 +278,69 @@ bool collect_candidates(const neighbours::Tree<Dim, Real>& tree, const Box<Dim, 
                       slots.m ? slots.m + first : nullptr, vs, c);
     }
     return true;
+}
+
+/// Fill c with every particle within `radius` of the box [lo, hi]: the tree's leaves near the box (leaf_runs), then
+/// append_within for each range.  Returns false, with c empty and nothing copied, when those leaves hold more than
+/// `limit` particles.
+template <int Dim, class Real>
+bool collect_candidates(const neighbours::Tree<Dim, Real>& tree, const Box<Dim, Real>& box, const SlotFields<Dim, Real>& slots,
+                        const Vec<Dim, Real>& lo, const Vec<Dim, Real>& hi, Real radius, Candidates<Dim, Real>& c,
+                        std::size_t limit = std::numeric_limits<std::size_t>::max()) {
+    const std::size_t total = leaf_runs(tree, lo, hi, radius, c.runs);
+    return candidates_from_runs(tree, box, slots, lo, hi, radius, c.runs, total, c, limit);
+}
+
+/// One cluster's leaves as last walked (KeptClusterRuns): the slot ranges within `radius` of its box, walked when the
+/// tree had moved by `displacement`.
+template <class Real>
+struct KeptRuns {
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> runs;  ///< (32-bit slots: KeptClusterRuns::usable)
+    std::size_t total = 0;  ///< particles in runs
+    Real radius = -1;       ///< (< 0: not walked since the last build)
+    Real displacement = 0;
+};
+}  // namespace detail
+
+/// The density pass's cluster walks kept between passes while the tree is refreshed rather than rebuilt
+/// (neighbours::Tree::refresh): each cluster's leaves are walked with a radius `skin` times larger than it needs, and
+/// used again while every particle now within reach of the cluster's box must be in them.  With D the tree's
+/// displacement (a bound on how far any particle has moved since the build), runs walked at D_w with radius r_w hold
+/// every particle now within r of the cluster's box while r + 2 (D - D_w) <= r_w: the box and each particle have
+/// each moved by at most D - D_w since.  The candidates are then copied from the runs with the exact radius, so the
+/// pass finds the same particles as with a fresh walk (in the slots' order, which the refreshed tree keeps).
+template <int Dim, class Real>
+struct KeptClusterRuns {
+    Real skin = Real(0.15);  ///< the walk's radius is (1 + skin) times the cluster's
+    std::vector<detail::KeptRuns<Real>> clusters;
+    std::uint64_t builds = 0;  ///< the tree build the runs belong to (neighbours::Tree::builds)
+
+    /// Whether runs of 32-bit slots can hold the slots of n particles (otherwise the density pass walks anew).
+    static bool usable(index_t n) noexcept { return std::uint64_t(n) < (std::uint64_t(1) << 32); }
+    /// Forget the runs of an earlier build of `tree` (keeping their room).
+    void prepare(const neighbours::Tree<Dim, Real>& tree) {
+        const auto n = static_cast<std::size_t>(tree.cluster_count());
+        if (clusters.size() < n) clusters.resize(n);
+        if (builds != tree.builds())
+            for (auto& c : clusters) c.radius = Real(-1);
+        builds = tree.builds();
+    }
+};
+
+namespace detail {
+/// collect_candidates for cluster `k` from its kept runs where they still hold every particle within `radius` of
+/// [lo, hi] (KeptClusterRuns), otherwise from a new walk with the skin, which is then kept.
+template <int Dim, class Real>
+bool collect_kept_candidates(const neighbours::Tree<Dim, Real>& tree, const Box<Dim, Real>& box,
+                             const SlotFields<Dim, Real>& slots, const Vec<Dim, Real>& lo, const Vec<Dim, Real>& hi,
+                             Real radius, Candidates<Dim, Real>& c, std::size_t limit, KeptRuns<Real>& kept, Real skin) {
+    const Real D = tree.displacement();
+    if (!(kept.radius >= 0 && radius + 2 * (D - kept.displacement) <= kept.radius)) {
+        kept.radius = radius * (1 + skin);
+        kept.displacement = D;
+        kept.total = leaf_runs(tree, lo, hi, kept.radius, kept.runs);
+    }
+    return candidates_from_runs(tree, box, slots, lo, hi, radius, kept.runs, kept.total, c, limit);
 }
 
 /// Fill c with the candidates of `from` within `radius` of the box [lo, hi], which lies inside from's box with
@@ -347,12 +423,15 @@ void keep_within(const Box<Dim, Real>& box, const Candidates<Dim, Real>& from, c
 /// If `gather` is given it receives the gather list |r_ab| < R h_a at the converged h (in candidate order; fixed
 /// particles not re-solved use their h), so that no second tree query is needed; `assembler`, if given, records the
 /// same list in its per-thread buffers (kept between calls), where it can be read as a list without copying.
+/// `kept`, if given, keeps the clusters' tree walks from pass to pass while they still hold every candidate
+/// (KeptClusterRuns; for a tree refreshed between builds, neighbours::Tree::refresh): the same candidates.
 /// Throws PhysicsError naming the particle, its neighbour count and h history if it does not converge.
 template <class K, int Dim, int VDim, class Real>
 DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, Real>& ps,
                              const neighbours::Tree<Dim, Real>& grid, std::type_identity_t<Real> hfact, std::type_identity_t<Real> tol, int max_iter,
                              bool solve_fixed = false, neighbours::CsrList* gather = nullptr,
-                             neighbours::CsrAssembler* assembler = nullptr) {
+                             neighbours::CsrAssembler* assembler = nullptr,
+                             KeptClusterRuns<Dim, Real>* kept = nullptr) {
     constexpr Real R = Real(K::support);
     constexpr Real sigma = Real(K::template sigma<Dim>);
     const Real f0 = K::template f<Dim>(Real(0));
@@ -370,6 +449,8 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
     const bool lists = gather || assembler;  // record the gather list
     if (lists) assemble.reset(n);
     const index_t nclusters = grid.cluster_count();
+    if (kept && !KeptClusterRuns<Dim, Real>::usable(n)) kept = nullptr;
+    if (kept) kept->prepare(grid);
     detail::SlotFields<Dim, Real> slots;  // in the calling thread's step scratch, kept between calls
     slots.fill(grid, ps, spmhd::detail::step_scratch<Real>(static_cast<std::size_t>(1 + Dim) * static_cast<std::size_t>(n)));
 
@@ -381,6 +462,12 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
         struct Bounds {
             Vec<Dim, Real> lo, hi;
             Real radius;  // of the candidates: margin R h_max (at most half the periodic box)
+            // In a refreshed tree (neighbours::Tree::refresh) a leaf's particles can lie on both sides of a periodic
+            // boundary: in each `continued` direction the box is then in coordinates continued across it from x0
+            // (x0 + the minimum image of x - x0), for the cluster and its groups alike, so that each group's box
+            // lies in its cluster's.  (Its members on the far side then lie outside it and collect their own.)
+            std::array<bool, Dim> continued{};
+            Vec<Dim, Real> x0 = Vec<Dim, Real>::Zero();
         };
         // The candidates reach margin R h: room for h to grow in the iteration without a new compaction (1.015 times
         // the kernel's volume).  The h predicted by the drift converges in one pass (1.00 iterations per particle in a
@@ -390,7 +477,8 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
         // 0.967; 1000:1 0.975; 32^3 0.973; an identical pair 0.999).  At 1.0 nearly every particle compacts again for
         // its gather list at the converged h (1.43).
         constexpr Real margin = Real(1.005);
-        auto bounds = [&](std::size_t first, std::size_t last) {  // of the particles in slots [first, last)
+        // of the particles in slots [first, last); in the frame of `outer` (its cluster's bounds) where given
+        auto bounds = [&](std::size_t first, std::size_t last, const Bounds* outer) {
             Bounds b{Vec<Dim, Real>::Constant(std::numeric_limits<Real>::max()),
                      Vec<Dim, Real>::Constant(std::numeric_limits<Real>::lowest()), Real(0)};
             Real hmax = 0;
@@ -403,15 +491,35 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
                 hmax = std::max(hmax, ps.h[grid.index_of(j)]);
             }
             b.radius = std::min(margin * R * hmax, half_box);
+            if (outer) {
+                b.continued = outer->continued, b.x0 = outer->x0;
+            } else if (grid.displacement() > 0) {  // (never after a build: no leaf then spans a boundary)
+                for (int k = 0; k < Dim; ++k)
+                    b.continued[static_cast<std::size_t>(k)] =
+                        box.periodic[k] && b.hi[k] - b.lo[k] > Real(0.5) * box.length(k);
+                for (int k = 0; k < Dim; ++k) b.x0[k] = grid.sorted_x(k)[first];
+            }
+            for (int k = 0; k < Dim; ++k) {
+                if (!b.continued[static_cast<std::size_t>(k)]) continue;
+                const Real L = box.length(k), x0 = b.x0[k];
+                b.lo[k] = std::numeric_limits<Real>::max(), b.hi[k] = std::numeric_limits<Real>::lowest();
+                for (std::size_t j = first; j < last; ++j) {
+                    Real d = grid.sorted_x(k)[j] - x0;
+                    d = d > Real(0.5) * L ? d - L : d < Real(-0.5) * L ? d + L : d;
+                    b.lo[k] = std::min(b.lo[k], x0 + d);
+                    b.hi[k] = std::max(b.hi[k], x0 + d);
+                }
+            }
             return b;
         };
         // The most candidates per member that a shared query (a cluster's or a group's) may hold: 10-40 in a
         // uniform region; beyond it, beside a much denser region, the smaller queries find far fewer.
         constexpr std::size_t most_candidates_per_member = 128;
-        auto process_group = [&](index_t g, bool share) {
+        auto process_group = [&](index_t g, const Bounds* cluster) {  // cluster: its candidates are in `shared`
             const std::size_t first = grid.group_begin(g), last = grid.group_end(g);
             if (first == last) return;
-            const Bounds b = bounds(first, last);
+            const bool share = cluster != nullptr;
+            const Bounds b = bounds(first, last, cluster);
             // Beside a much denser region the group's box, widened by margin R h_max, takes in a large part of that
             // region (tens of thousands of candidates at 1000:1): where its leaves hold more than
             // most_candidates_per_member, each member collects its own (ensure below, within 1.25 R h_a).
@@ -612,15 +720,19 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
         for (index_t k = 0; k < nclusters; ++k) {
             const index_t g_first = grid.cluster_group_begin(k), g_last = grid.cluster_group_end(k);
             bool share = g_last - g_first > 1;  // candidates found once for the cluster, then filtered per group
+            Bounds b{};
             if (share) {
                 const std::size_t first = grid.group_begin(g_first), last = grid.group_end(g_last - 1);
-                const Bounds b = bounds(first, last);
+                b = bounds(first, last, nullptr);
                 // a margin of round-off, so that each group's filter sees every particle its own query would find.
                 // Not shared where the cluster's leaves hold more than most_candidates_per_member.
-                share = detail::collect_candidates(grid, box, slots, b.lo, b.hi, b.radius * (Real(1) + Real(1e-10)),
-                                                   shared, most_candidates_per_member * (last - first));
+                const Real radius = b.radius * (Real(1) + Real(1e-10));
+                const std::size_t limit = most_candidates_per_member * (last - first);
+                share = kept ? detail::collect_kept_candidates(grid, box, slots, b.lo, b.hi, radius, shared, limit,
+                                                               kept->clusters[static_cast<std::size_t>(k)], kept->skin)
+                             : detail::collect_candidates(grid, box, slots, b.lo, b.hi, radius, shared, limit);
             }
-            for (index_t g = g_first; g < g_last; ++g) process_group(g, share);
+            for (index_t g = g_first; g < g_last; ++g) process_group(g, share ? &b : nullptr);
         }
         shared.release_excess();
         group.release_excess();

@@ -3,9 +3,10 @@
 // particle's original index, which reordering permutes) plus /Checkpoint, which holds every ParticleData array
 // verbatim (evolved, derived and switch fields alike), the time-step state of the System and named run counters
 // (stepper force-evaluation counts, output numbers, ...).
-// Restoring overwrites a System built from the same parameters with that state, and computes nothing: the next
-// step starts from exactly the stored rates and timestep, so a restarted run repeats the uninterrupted one bit for
-// bit (same binary; results do not depend on the thread count).
+// Restoring overwrites a System built from the same parameters with that state, and computes nothing but the
+// density pass's tree (/Checkpoint/Tree: from the positions of its last build, System::tree_state): the next step
+// starts from exactly the stored rates and timestep, so a restarted run repeats the uninterrupted one bit for bit
+// (same binary; results do not depend on the thread count).
 #pragma once
 
 #include "spmhd/core/particles.hpp"
@@ -15,6 +16,7 @@
 #include <cstdint>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace spmhd::io {
@@ -52,6 +54,13 @@ struct Checkpoint {
     /// Each particle's index at the System's construction (/PartType0/ParticleIDs - 1), which a run that reorders
     /// its particles (System::set_reorder_interval) has permuted.
     std::vector<index_t> original_index;
+    /// The density pass's tree between builds (/Checkpoint/Tree: System::TreeState; empty rows in a checkpoint
+    /// without it, whose restart then builds the tree afresh).
+    std::vector<std::uint64_t> tree_keys;
+    std::vector<index_t> tree_order;
+    Eigen::Array<double, Eigen::Dynamic, Dim> tree_last;
+    double tree_displacement = 0;
+    int tree_refreshes = 0;
 };
 
 /// Write sys and `state` to `path` (atomically, as write_snapshot).
@@ -81,6 +90,19 @@ void write_checkpoint(const std::string& path, const Sys& sys, const CheckpointS
             h5::write_dataset(p.id(), name, buf.data(), n, k);
         });
         h5::write_dataset(p.id(), "fixed", ps.fixed.data(), ps.fixed.size(), 1);
+        // the density pass's tree between builds (System::tree_state), so that a restart repeats its passes
+        const auto tree = sys.tree_state();
+        auto t = h5::create_group(g.id(), "Tree");
+        h5::write_attribute(t.id(), "Displacement", double(tree.displacement));
+        h5::write_attribute(t.id(), "Refreshes", std::int64_t(tree.refreshes));
+        h5::write_dataset(t.id(), "Keys", tree.keys.data(), tree.keys.size(), 1);
+        std::vector<std::uint64_t> order(tree.order.begin(), tree.order.end());
+        h5::write_dataset(t.id(), "Order", order.data(), order.size(), 1);
+        const std::size_t n = std::size_t(tree.last.rows()), k = std::size_t(Sys::dim);
+        std::vector<double> last(n * k);
+        for (std::size_t i = 0; i < n; ++i)
+            for (std::size_t j = 0; j < k; ++j) last[i * k + j] = double(tree.last(Eigen::Index(i), Eigen::Index(j)));
+        h5::write_dataset(t.id(), "LastPositions", last.data(), n, k);
     });
 }
 
@@ -138,16 +160,38 @@ Checkpoint<Dim, VDim> read_checkpoint(const std::string& path) {
         ck.original_index.resize(fixed.rows);
         for (std::size_t i = 0; i < fixed.rows; ++i) ck.original_index[i] = index_t(ids.values[i] - 1);
     }
-    if (h5::exists(file.id(), "Parameters")) {
-        auto pg = h5::open_group(file.id(), "Parameters", path);
-        for (const auto& k : h5::attribute_names(pg.id()))
-            ck.parameters[k] = h5::read_string_attribute(pg.id(), k, where + " /Parameters");
+    if (h5::exists(g.id(), "Tree")) {  // (absent from checkpoints of earlier versions: the tree is then built anew)
+        auto t = h5::open_group(g.id(), "Tree", path);
+        ck.tree_displacement = h5::read_scalar_attribute<double>(t.id(), "Displacement", where);
+        ck.tree_refreshes = int(h5::read_scalar_attribute<std::int64_t>(t.id(), "Refreshes", where));
+        const auto keys = h5::read_dataset<std::uint64_t>(t.id(), "Keys", where, {h5::Expect::any_rows, 1});
+        const auto order = h5::read_dataset<std::uint64_t>(t.id(), "Order", where, {keys.rows, 1});
+        const auto last = h5::read_dataset<double>(t.id(), "LastPositions", where, {keys.rows, std::size_t(Dim)});
+        if (keys.rows != 0) {
+            // a permutation of the particles, sorted by (key, particle): anything else is not a build's
+            const auto bad = [&](const std::string& what) {
+                return h5::Error("spmhd::io: " + where + ": /Checkpoint/Tree " + what);
+            };
+            if (keys.rows != fixed.rows)
+                throw bad("holds " + std::to_string(keys.rows) + " keys for " + std::to_string(fixed.rows) + " particles");
+            if (first_not_in_permutation(order.values.data(), keys.rows, std::uint64_t(0)) < keys.rows)
+                throw bad("Order is not a permutation of the particles 0 .. N-1");
+            for (std::size_t j = 1; j < keys.rows; ++j)
+                if (keys.values[j] < keys.values[j - 1] ||
+                    (keys.values[j] == keys.values[j - 1] && order.values[j] < order.values[j - 1]))
+                    throw bad("Keys are not sorted by (key, particle) at slot " + std::to_string(j));
+            ck.tree_keys = keys.values;
+            ck.tree_order.assign(order.values.begin(), order.values.end());
+            ck.tree_last.resize(Eigen::Index(keys.rows), Dim);
+            for (std::size_t i = 0; i < keys.rows; ++i)
+                for (std::size_t j = 0; j < std::size_t(Dim); ++j) ck.tree_last(Eigen::Index(i), Eigen::Index(j)) = last(i, j);
+        }
     }
     return ck;
 }
 
 /// Put a checkpoint's state into sys, which must have been built with the same composed Physics (checked by type
-/// name) and the same number of particles.  Nothing is recomputed.
+/// name) and the same number of particles.  Nothing is recomputed but the density pass's tree (System::TreeState).
 template <class Sys>
 void restore(Sys& sys, const Checkpoint<Sys::dim, Sys::vdim>& ck, const std::string& path = "checkpoint") {
     const std::string mine = type_name<typename Sys::physics_type>();
@@ -162,6 +206,13 @@ void restore(Sys& sys, const Checkpoint<Sys::dim, Sys::vdim>& ck, const std::str
     if constexpr (!Sys::physics_type::euler_potentials) sys.particles().release_euler_potentials();
     sys.restore_step_state({ck.state.time, ck.state.timestep, ck.state.parabolic_timestep, long(ck.state.steps)});
     if (!ck.original_index.empty()) sys.restore_original_indices(ck.original_index);
+    typename Sys::TreeState tree;
+    tree.keys = ck.tree_keys;
+    tree.order.assign(ck.tree_order.begin(), ck.tree_order.end());
+    tree.last = ck.tree_last.template cast<typename Sys::real_type>();
+    tree.displacement = typename Sys::real_type(ck.tree_displacement);
+    tree.refreshes = ck.tree_refreshes;
+    sys.restore_tree_state(tree);  // (an empty one: the tree is built at the next pass)
 }
 
 }  // namespace spmhd::io

@@ -16,10 +16,11 @@
 
 namespace spmhd::neighbours {
 
-/// A tree over the particles, rebuilt each step in O(N) (Morton keys sorted from the last build's order, or by radix
+/// A tree over the particles, built in O(N) (Morton keys sorted from the last build's order, or by radix
 /// passes, then one pass that splits key ranges into 2^Dim octants, or fewer children near the leaves, see split):
 /// every node holds a contiguous range of slots in Morton order and the bounding box of its particles; a leaf holds
-/// at most `leaf_size` particles (more only where keys coincide at the finest level).
+/// at most `leaf_size` particles (more only where keys coincide at the finest level).  Between builds refresh()
+/// keeps it for positions that have moved a little.
 /// Queries are O(log N + candidates) whatever the density contrast, so clustered distributions cost about what
 /// uniform ones do.  Periodic directions are ghost-free: node distances use the minimum image of the centres, and
 /// the caller takes the minimum image of each separation (for_each_cell reports every periodic direction as
@@ -77,12 +78,42 @@ public:
             radix_sort();
         }
         ordered_ = true;
+        assemble(x, 0);
+    }
+
+    /// The tree of a build whose sorted keys and slot order were `keys` and `order` (slot j: keys[j], particle
+    /// order[j]; e.g. from a checkpoint, System::tree_state), for the positions `now`, with the displacement
+    /// `displacement` as recorded: the same slots, leaves, groups and clusters as that build (they follow from the
+    /// keys alone), with the nodes' boxes of the positions now, so that every walk still finds every particle within
+    /// reach.  The keys must be sorted by (key, particle) and `order` a permutation of the particles (not checked).
+    void restore(const Box<Dim, Real>& box, const std::vector<std::uint64_t>& keys, const std::vector<index_t>& order,
+                 const Positions& now, Real displacement, std::size_t leaf_size = default_leaf_size) {
+        leaf_size_ = std::max<std::size_t>(leaf_size, 1);
+        for (int k = 0; k < Dim; ++k) {
+            periodic_[static_cast<std::size_t>(k)] = box.periodic[k];
+            length_[static_cast<std::size_t>(k)] = box.length(k);
+        }
+        keys_ = keys;
+        index_ = order;
+        ordered_ = true;
+        ordered_by_radix_ = false;
+        aside_.clear();
+        assemble(now, displacement);
+    }
+
+private:
+    /// The rest of a build from the sorted keys_ and index_: the positions in slot order, the nodes, the groups and
+    /// the clusters.
+    void assemble(const Positions& x, Real displacement) {
+        const auto n = static_cast<index_t>(index_.size());
         for (int k = 0; k < Dim; ++k) {
             auto& xk = sorted_x_[static_cast<std::size_t>(k)];
             xk.resize(static_cast<std::size_t>(n));
 #pragma omp parallel for schedule(static)
             for (std::size_t j = 0; j < xk.size(); ++j) xk[j] = x(index_[j], k);
         }
+        displacement_ = displacement;
+        ++builds_;
         nodes_.clear();
         leaves_.clear();
         leaf_parent_.clear();
@@ -94,6 +125,43 @@ public:
         split(0, 0, static_cast<std::size_t>(n), 0, no_parent, std::numeric_limits<std::size_t>::max());
         make_groups();
     }
+
+public:
+
+    /// Keep the tree (its slots, nodes, groups and clusters) for positions that moved a little since the last build:
+    /// sorted_x takes the positions x in the same slot order, and displacement() grows by the largest move of a
+    /// particle since the last build or refresh (minimum image), which every walk then adds to its radius, so that it
+    /// still finds every particle within reach (a node's box, made at the build, lies within displacement() of where
+    /// its particles are now).  Returns false where the tree must be built instead: no build yet, x of another size,
+    /// or a displacement that would exceed `limit` (sorted_x is then overwritten, as the build overwrites it again).
+    bool refresh(const Positions& x, Real limit) {
+        const std::size_t n = index_.size();
+        if (nodes_.empty() || static_cast<std::size_t>(x.rows()) != n) return false;
+        Real move2 = 0;  // the largest squared move (max: exact, the same for any number of threads)
+#pragma omp parallel for schedule(static) reduction(max : move2)
+        for (std::size_t j = 0; j < n; ++j) {
+            Real d2 = 0;
+            for (int k = 0; k < Dim; ++k) {
+                const auto kk = static_cast<std::size_t>(k);
+                const Real xk = x(index_[j], k);
+                Real d = std::abs(xk - sorted_x_[kk][j]);
+                if (periodic_[kk]) d = std::min(d, length_[kk] - d);  // (positions wrapped into the box)
+                d2 += d * d;
+                sorted_x_[kk][j] = xk;
+            }
+            move2 = std::max(move2, d2);
+        }
+        displacement_ += std::sqrt(move2);
+        return displacement_ <= limit;  // (false for a NaN position too)
+    }
+    /// The sorted Morton keys of the last build, in slot order (restore).
+    const std::vector<std::uint64_t>& keys() const noexcept { return keys_; }
+    std::size_t leaf_size() const noexcept { return leaf_size_; }
+    /// The sum of the largest moves since the last build (refresh), a bound on how far any particle has moved since.
+    Real displacement() const noexcept { return displacement_; }
+    /// Builds so far: a record of the tree's slots (e.g. the density pass's kept cluster runs) holds while this is
+    /// unchanged.
+    std::uint64_t builds() const noexcept { return builds_; }
 
     /// Particles the last build's sort set aside as far movers along the curve (see sort_nearly_sorted; 0 after
     /// the radix passes, which a build takes when the particles are not nearly in its last order or in index order).
@@ -141,12 +209,14 @@ public:
 
     /// Call f(first, last, shift, full) for the slot range of every leaf whose box lies within `radius` of the box
     /// [lo, hi] (minimum image in periodic directions); shift is 0 and full[k] is true in every periodic direction
-    /// (the caller takes the minimum image of each separation there).
+    /// (the caller takes the minimum image of each separation there).  After refresh(), within radius +
+    /// displacement() of the leaves' boxes as built: every particle within `radius` of [lo, hi] is in a leaf reported.
     template <class F>
     void for_each_cell(const Vec<Dim, Real>& lo, const Vec<Dim, Real>& hi, Real radius, F&& f) const {
         if (nodes_.empty()) return;
         const std::array<Real, Dim> shift{};
-        const Real r2 = radius * radius;
+        const Real reach = radius + displacement_;
+        const Real r2 = reach * reach;
         std::array<Real, Dim> qc{}, qe{};
         for (int k = 0; k < Dim; ++k) {
             qc[static_cast<std::size_t>(k)] = Real(0.5) * (lo[k] + hi[k]);
@@ -381,6 +451,8 @@ private:
     std::vector<std::pair<std::uint64_t, index_t>> aside_;  ///< sort_nearly_sorted: elements set aside
     std::vector<std::uint8_t> pushed_;                      ///< sort_nearly_sorted: times each was pushed up
     std::array<std::vector<Real>, Dim> sorted_x_;
+    Real displacement_ = 0;     ///< refresh(): the sum of the largest moves since the build
+    std::uint64_t builds_ = 0;  ///< builds so far
     std::vector<Node> nodes_;
     std::vector<std::size_t> leaves_;
     std::vector<std::size_t> leaf_parent_;  ///< the node each leaf is a child of

@@ -26,6 +26,7 @@
 #include <tuple>
 #include <type_traits>
 #include <utility>
+#include <cstdint>
 #include <vector>
 
 namespace spmhd {
@@ -105,7 +106,14 @@ public:
         const index_t n = ps_.size();
         {
             detail::PhaseTimer timer(times_.neighbours);
-            tree_.build(box_, ps_.x);
+            // refreshed, not built, for up to tree_build_every_ - 1 passes while the particles have moved little
+            const real_type limit = real_type(0.1) * real_type(K::support) * (n > 0 ? ps_.h.minCoeff() : real_type(0));
+            if (tree_refreshes_ + 1 < tree_build_every_ && tree_.refresh(ps_.x, limit)) {
+                ++tree_refreshes_;
+            } else {
+                tree_.build(box_, ps_.x);
+                tree_refreshes_ = 0;
+            }
         }
         const bool moved = drifted_ > 0;  // since the last pass: then d(div v)/dt is the difference over drifted_
         {
@@ -114,7 +122,7 @@ public:
             try {
                 dstats_ = hydro::compute_density<K>(box_, ps_, tree_, real_type(phys_.hfact),
                                                     real_type(phys_.h_tolerance), phys_.max_h_iterations, solve_fixed,
-                                                    nullptr, &assembler_);
+                                                    nullptr, &assembler_, tree_build_every_ > 1 ? &kept_runs_ : nullptr);
             } catch (...) {
                 if (moved) ps_.ddivv_dt.setZero();  // it holds the last pass's div v, not a rate
                 drifted_ = 0;
@@ -436,6 +444,29 @@ public:
         reorder_if_due();
     }
 
+    /// Build the density pass's tree at least every `passes` density passes (1: at every pass).  Between builds the
+    /// tree is refreshed (neighbours::Tree::refresh: the positions in its slot order, and a bound on how far the
+    /// particles have moved since, which its walks add to their radius), and each cluster's walk is kept while it
+    /// still holds every candidate (hydro::KeptClusterRuns); a build comes early once the particles may have moved
+    /// more than 0.1 R h_min.  The density pass finds the same neighbours either way (in the order of the tree's
+    /// slots, which a build changes a little, so sums differ by round-off).  Default 4: the step 0.96-0.98 of that with
+    /// a build at every pass (scripts/ab-step.sh at 64^3).
+    void set_tree_rebuild_interval(int passes) {
+        if (passes < 1)
+            throw std::invalid_argument(detail::cat("spmhd::System::set_tree_rebuild_interval: the interval ", passes,
+                                                    " is below 1 (1: build at every density pass)"));
+        tree_build_every_ = passes;
+    }
+    int tree_rebuild_interval() const noexcept { return tree_build_every_; }
+    /// The walks' skin of hydro::KeptClusterRuns: a cluster's leaves are walked (1 + skin) times further than it
+    /// needs, so that they serve while its particles move by up to skin/2 of that (default 0.15).
+    void set_tree_skin(real_type skin) {
+        if (!(skin >= 0) || !std::isfinite(skin))
+            throw std::invalid_argument(detail::cat("spmhd::System::set_tree_skin: the skin ", skin,
+                                                    " is negative or not finite"));
+        kept_runs_.skin = skin;
+    }
+
     /// Reorder the particles in memory every `steps` steps (0, the default: never), after the step's end
     /// (close_step, end_step): reorder_particles().  As the flow moves particles away from the Morton order they had,
     /// neighbours drift apart in memory and every pass over them slows (on the benchmark's flow at 64^3 the step took
@@ -692,12 +723,50 @@ public:
         steps_ = s.steps;
         drifted_ = 0;
     }
+    /// The density pass's tree between builds (set_tree_rebuild_interval), for a checkpoint: the sorted keys and slot
+    /// order of its last build (slot j: keys[j], particle order[j]), the positions of the last pass (in index order),
+    /// its displacement and the passes since the build.  A restart that restores it (restore_tree_state) repeats the
+    /// uninterrupted run bit for bit.  Empty before a first pass.
+    struct TreeState {
+        std::vector<std::uint64_t> keys;
+        std::vector<index_t> order;
+        typename particles_type::template Vectors<dim> last;
+        real_type displacement = 0;
+        int refreshes = 0;
+    };
+    TreeState tree_state() const {
+        TreeState s;
+        const auto n = static_cast<std::size_t>(tree_.builds() > 0 ? ps_.size() : 0);
+        if (n == 0 || tree_.keys().size() != n) return s;
+        s.keys = tree_.keys();
+        s.order.assign(tree_.order(), tree_.order() + n);
+        s.last.resize(Eigen::Index(n), dim);
+        for (std::size_t j = 0; j < n; ++j)
+            for (int k = 0; k < dim; ++k) s.last(tree_.index_of(j), k) = tree_.sorted_x(k)[j];
+        s.displacement = tree_.displacement();
+        s.refreshes = tree_refreshes_;
+        return s;
+    }
+    /// Restores that state (after the particles, as restore_step_state).  An empty state, or one of another number
+    /// of particles, leaves the tree to be built at the next pass.
+    void restore_tree_state(const TreeState& s) {
+        const auto n = static_cast<std::size_t>(ps_.size());
+        if (n == 0 || s.keys.size() != n || s.order.size() != n || std::size_t(s.last.rows()) != n) {
+            tree_refreshes_ = tree_build_every_;  // (a build at the next pass)
+            return;
+        }
+        tree_.restore(box_, s.keys, s.order, s.last, s.displacement, tree_.leaf_size());
+        tree_refreshes_ = s.refreshes;
+    }
 
 private:
     Phys phys_;
     box_type box_;
     particles_type ps_;
     neighbours::Tree<dim, real_type> tree_;  ///< Morton-ordered tree of the density pass (its leaves are the groups)
+    hydro::KeptClusterRuns<dim, real_type> kept_runs_;  ///< its clusters' walks, kept while the tree is refreshed
+    int tree_build_every_ = 4;  ///< set_tree_rebuild_interval
+    int tree_refreshes_ = 0;    ///< density passes since the tree's last build
     neighbours::CsrList extra_;   ///< the pairs completing assembler_'s gather list to the symmetric list
     neighbours::CsrAssembler assembler_;        ///< the last density pass's gather list |r_ab| < R h_a (its buffers)
     neighbours::ListWorkspace list_workspace_;  ///< scratch of the symmetric list, kept between steps

@@ -212,6 +212,27 @@ TEST_CASE("checkpoint: counters, refusals of other runs, snapshots and truncated
                           Catch::Contains("ParticleIDs") && Catch::Contains("particle 4") &&
                               Catch::Contains("a second time"));
     }
+    SECTION("a tree state that no build gives (/Checkpoint/Tree)") {
+        const auto ids = [&](bool keys) {  // rewrite Keys (swapped: unsorted) or Order (a particle twice)
+            const std::string bad = scratch(keys ? "unsorted_keys.h5" : "repeated_order.h5");
+            spmhd::io::write_checkpoint(bad, sys, st);
+            spmhd::io::h5::Handle f{H5Fopen(bad.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose, "open"};
+            spmhd::io::h5::Handle g{H5Gopen2(f.id(), "Checkpoint/Tree", H5P_DEFAULT), H5Gclose, "group"};
+            const char* name = keys ? "Keys" : "Order";
+            auto v = spmhd::io::h5::read_dataset<std::uint64_t>(g.id(), name, bad, {spmhd::io::h5::Expect::any_rows, 1});
+            REQUIRE(v.rows == std::size_t(sys.particles().size()));
+            if (keys) std::swap(v.values[3], v.values[v.rows - 1]);
+            else v.values[5] = v.values[6];
+            REQUIRE(H5Ldelete(g.id(), name, H5P_DEFAULT) >= 0);
+            spmhd::io::h5::write_dataset(g.id(), name, v.values.data(), v.values.size(), 1);
+            return bad;
+        };
+        const std::string unsorted = ids(true), repeated = ids(false);
+        CHECK_THROWS_WITH((spmhd::io::read_checkpoint<1, 1>(unsorted)),
+                          Catch::Contains("/Checkpoint/Tree") && Catch::Contains("not sorted"));
+        CHECK_THROWS_WITH((spmhd::io::read_checkpoint<1, 1>(repeated)),
+                          Catch::Contains("/Checkpoint/Tree") && Catch::Contains("not a permutation"));
+    }
     SECTION("truncated") {
         std::ifstream in(path, std::ios::binary);
         std::vector<char> bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};

@@ -4,7 +4,7 @@
 // (2) the density pass's gather list at the converged h, and its completion to the symmetric list, equal the
 // brute-force lists at that h; (3) the tree is a partition of the particles into leaves of at most leaf_size;
 // (4) its leaves hold leaf_size/2 .. leaf_size particles on a lattice not aligned with the box's halvings, and its groups
-// are runs of whole leaves.
+// are runs of whole leaves; (5) after the particles moved, a refreshed tree (no new build) still gives (1) and (2).
 #include <catch2/catch.hpp>
 
 #include <spmhd/hydro.hpp>
@@ -135,7 +135,108 @@ void check(bool periodic, bool clustered) {
     CHECK(missing == 0);
 }
 
+/// (5) A refreshed tree (Tree::refresh: the particles moved since the build, some across the periodic boundary) and
+/// the density pass's kept cluster walks (hydro::KeptClusterRuns): the leaf queries still return every particle within
+/// reach, and the lists still equal brute force.
+template <int Dim>
+void check_refreshed(bool periodic, bool clustered) {
+    const int n = Dim == 1 ? 300 : Dim == 2 ? 700 : 1500;
+    auto ps = make_cloud<Dim>(n, clustered, 23u + Dim);
+    const auto box = periodic ? spmhd::Box<Dim>::fully_periodic(spmhd::Vec<Dim>::Zero(), spmhd::Vec<Dim>::Ones())
+                              : spmhd::Box<Dim>::open(spmhd::Vec<Dim>::Zero(), spmhd::Vec<Dim>::Ones());
+    using K = spmhd::kernel::CubicSpline;
+    const double R = K::support;
+    spmhd::neighbours::Tree<Dim> tree;
+    CHECK_FALSE(tree.refresh(ps.x, 1.0));  // no build yet
+    tree.build(box, ps.x, 8);
+    spmhd::hydro::compute_density<K>(box, ps, tree, 1.2, 1e-8, 60);  // (the converged h)
+    std::mt19937_64 rng(5u + Dim);
+    std::uniform_real_distribution<double> uni(-1.0, 1.0);
+    spmhd::hydro::KeptClusterRuns<Dim, double> kept;
+    double moved = 0;  // the sum of each refresh's largest move
+    std::size_t reused = 0;
+    for (int pass = 0; pass < 4; ++pass) {
+        // every particle moved by up to 0.2 h per direction, then twice by 0.02 h (so that the kept walks serve),
+        // then by 0.8 h (further than their skin and their leaves' slack: each cluster walks again)
+        const double step = pass == 0 ? 0.2 : pass < 3 ? 0.02 : 0.8;
+        double largest = 0;
+        for (spmhd::index_t a = 0; a < n; ++a) {
+            double d2 = 0;
+            for (int k = 0; k < Dim; ++k) {
+                double d = step * ps.h[a] * uni(rng);
+                const double xk = ps.x(a, k) + d;
+                if (periodic) ps.x(a, k) = box.wrap(k, xk);
+                else if (xk >= 0 && xk <= 1) ps.x(a, k) = xk;
+                else d = 0;
+                d2 += d * d;
+            }
+            largest = std::max(largest, std::sqrt(d2));
+        }
+        moved += largest;
+        REQUIRE(tree.refresh(ps.x, 1.0));
+        CHECK(tree.displacement() >= moved * (1 - 1e-9));
+        CHECK(tree.displacement() <= moved * (1 + 1e-9));
+        std::size_t stale = 0;
+        for (std::size_t j = 0; j < static_cast<std::size_t>(n); ++j)
+            for (int k = 0; k < Dim; ++k) stale += tree.sorted_x(k)[j] != ps.x(tree.index_of(j), k);
+        CHECK(stale == 0);
+
+        // (1) a query box around each leaf's particles (where they are now) returns every particle within reach
+        std::size_t missing = 0;
+        for (spmhd::index_t c = 0; c < tree.cell_count(); ++c) {
+            const std::size_t first = tree.cell_begin(c), last = tree.cell_end(c);
+            const spmhd::Vec<Dim> x0 = ps.pos(tree.index_of(first));
+            spmhd::Vec<Dim> lo = x0, hi = x0;  // (around x0, in coordinates continued across the periodic boundary)
+            double hmax = 0;
+            for (std::size_t j = first; j < last; ++j) {
+                spmhd::Vec<Dim> d = ps.pos(tree.index_of(j)) - x0;
+                box.minimum_image(d);
+                lo = lo.cwiseMin(x0 + d), hi = hi.cwiseMax(x0 + d);
+                hmax = std::max(hmax, ps.h[tree.index_of(j)]);
+            }
+            const double radius = std::min(R * hmax, 0.3);
+            std::set<spmhd::index_t> found;
+            tree.for_each_cell(lo, hi, radius, [&](std::size_t f, std::size_t l, const auto&, const auto&) {
+                for (std::size_t j = f; j < l; ++j) found.insert(tree.index_of(j));
+            });
+            for (std::size_t j = first; j < last; ++j) {
+                const spmhd::index_t a = tree.index_of(j);
+                for (spmhd::index_t b = 0; b < n; ++b) {
+                    spmhd::Vec<Dim> d = ps.pos(a) - ps.pos(b);
+                    box.minimum_image(d);
+                    if (d.norm() < radius && !found.count(b)) ++missing;
+                }
+            }
+        }
+        CHECK(missing == 0);
+
+        // (2) the density pass over the refreshed tree, its cluster walks kept from pass to pass, against brute force
+        spmhd::neighbours::CsrList gather, sym;
+        spmhd::neighbours::ListWorkspace ws;
+        spmhd::hydro::compute_density<K>(box, ps, tree, 1.2, 1e-8, 60, false, &gather, nullptr, &kept);
+        CHECK(pairs<Dim>(gather) ==
+              pairs<Dim>(spmhd::neighbours::brute_force(box, ps.x, ps.h, R, spmhd::neighbours::gather)));
+        spmhd::neighbours::symmetric_from_gather(gather, box, ps.x, ps.h, R, sym, ws);
+        CHECK(pairs<Dim>(sym) ==
+              pairs<Dim>(spmhd::neighbours::brute_force(box, ps.x, ps.h, R, spmhd::neighbours::symmetric)));
+        if (pass < 3)
+            for (const auto& c : kept.clusters) reused += c.radius >= 0 && c.displacement < tree.displacement();
+    }
+    CHECK(reused > 0);  // (some clusters' walks served more than one pass)
+    CHECK_FALSE(tree.refresh(ps.x, 0.5 * tree.displacement()));  // beyond the limit: to be built again
+    auto fewer = make_cloud<Dim>(n / 2, clustered, 29u);
+    CHECK_FALSE(tree.refresh(fewer.x, 1.0));  // another number of particles
+}
+
 }  // namespace
+
+TEMPLATE_TEST_CASE_SIG("a refreshed tree's walks and the density pass's kept walks still equal brute force",
+                       "[neighbours][tree]", ((int Dim), Dim), 1, 2, 3) {
+    SECTION("random, open") { check_refreshed<Dim>(false, false); }
+    SECTION("random, periodic") { check_refreshed<Dim>(true, false); }
+    SECTION("clustered 1000:1, open") { check_refreshed<Dim>(false, true); }
+    SECTION("clustered 1000:1, periodic") { check_refreshed<Dim>(true, true); }
+}
 
 TEMPLATE_TEST_CASE_SIG("the Morton tree's leaves and lists equal brute force", "[neighbours][tree]", ((int Dim), Dim),
                        1, 2, 3) {
