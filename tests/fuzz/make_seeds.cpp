@@ -30,7 +30,8 @@ int main(int argc, char** argv) {
         spmhd::io::RunInfo info;
         info.parameters = {{"nx", "4"}, {"problem", "sod"}};
         info.git_revision = "seed";
-        const std::filesystem::path dir = std::filesystem::path(argv[1]) / "snapshot";
+        // the corpus of the harness fuzz_snapshot_reader
+        const std::filesystem::path dir = std::filesystem::path(argv[1]) / "snapshot_reader";
         std::filesystem::create_directories(dir);
         const std::string snapshot = (dir / "sod15.hdf5").string(), checkpoint = (dir / "sod15_checkpoint.h5").string();
         spmhd::io::write_snapshot(snapshot, sys, info);
