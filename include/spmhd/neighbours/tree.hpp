@@ -152,7 +152,7 @@ public:
             move2 = std::max(move2, d2);
         }
         displacement_ += std::sqrt(move2);
-        return displacement_ <= limit;  // (false for a NaN position too)
+        return displacement_ <= limit;  // (a NaN position is not measured: System::check_state stops a run before)
     }
     /// The sorted Morton keys of the last build, in slot order (restore).
     const std::vector<std::uint64_t>& keys() const noexcept { return keys_; }
