@@ -61,6 +61,28 @@ std::set<std::pair<spmhd::index_t, spmhd::index_t>> pairs(const spmhd::neighbour
     return s;
 }
 
+/// The particles within `radius` of any of the slots [first, last) (minimum image) that the tree's query of the box
+/// [lo, hi] with that radius does not return.
+template <int Dim>
+std::size_t missed_by_query(const spmhd::neighbours::Tree<Dim>& tree, const spmhd::ParticleData<Dim, Dim>& ps,
+                            const spmhd::Box<Dim>& box, std::size_t first, std::size_t last, const spmhd::Vec<Dim>& lo,
+                            const spmhd::Vec<Dim>& hi, double radius) {
+    std::set<spmhd::index_t> found;
+    tree.for_each_cell(lo, hi, radius, [&](std::size_t f, std::size_t l, const auto&, const auto&) {
+        for (std::size_t j = f; j < l; ++j) found.insert(tree.index_of(j));
+    });
+    std::size_t missing = 0;
+    for (std::size_t j = first; j < last; ++j) {
+        const spmhd::index_t a = tree.index_of(j);
+        for (spmhd::index_t b = 0; b < ps.size(); ++b) {
+            spmhd::Vec<Dim> d = ps.pos(a) - ps.pos(b);
+            box.minimum_image(d);
+            if (d.norm() < radius && !found.count(b)) ++missing;
+        }
+    }
+    return missing;
+}
+
 template <int Dim>
 void check(bool periodic, bool clustered) {
     const int n = Dim == 1 ? 300 : Dim == 2 ? 700 : 1500;
@@ -119,18 +141,7 @@ void check(bool periodic, bool clustered) {
         double hmax = 0;
         for (std::size_t j = tree.cell_begin(c); j < tree.cell_end(c); ++j) hmax = std::max(hmax, ps.h[tree.index_of(j)]);
         const double radius = std::min(R * hmax, 0.49);
-        std::set<spmhd::index_t> found;
-        tree.for_each_cell(lo, hi, radius, [&](std::size_t first, std::size_t last, const auto&, const auto&) {
-            for (std::size_t j = first; j < last; ++j) found.insert(tree.index_of(j));
-        });
-        for (std::size_t j = tree.cell_begin(c); j < tree.cell_end(c); ++j) {
-            const spmhd::index_t a = tree.index_of(j);
-            for (spmhd::index_t b = 0; b < n; ++b) {
-                spmhd::Vec<Dim> d = ps.pos(a) - ps.pos(b);
-                box.minimum_image(d);
-                if (d.norm() < radius && !found.count(b)) ++missing;
-            }
-        }
+        missing += missed_by_query(tree, ps, box, tree.cell_begin(c), tree.cell_end(c), lo, hi, radius);
     }
     CHECK(missing == 0);
 }
@@ -194,19 +205,7 @@ void check_refreshed(bool periodic, bool clustered) {
                 lo = lo.cwiseMin(x0 + d), hi = hi.cwiseMax(x0 + d);
                 hmax = std::max(hmax, ps.h[tree.index_of(j)]);
             }
-            const double radius = std::min(R * hmax, 0.3);
-            std::set<spmhd::index_t> found;
-            tree.for_each_cell(lo, hi, radius, [&](std::size_t f, std::size_t l, const auto&, const auto&) {
-                for (std::size_t j = f; j < l; ++j) found.insert(tree.index_of(j));
-            });
-            for (std::size_t j = first; j < last; ++j) {
-                const spmhd::index_t a = tree.index_of(j);
-                for (spmhd::index_t b = 0; b < n; ++b) {
-                    spmhd::Vec<Dim> d = ps.pos(a) - ps.pos(b);
-                    box.minimum_image(d);
-                    if (d.norm() < radius && !found.count(b)) ++missing;
-                }
-            }
+            missing += missed_by_query(tree, ps, box, first, last, lo, hi, std::min(R * hmax, 0.3));
         }
         CHECK(missing == 0);
 
