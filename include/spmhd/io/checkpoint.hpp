@@ -187,6 +187,11 @@ Checkpoint<Dim, VDim> read_checkpoint(const std::string& path) {
                 for (std::size_t j = 0; j < std::size_t(Dim); ++j) ck.tree_last(Eigen::Index(i), Eigen::Index(j)) = last(i, j);
         }
     }
+    if (h5::exists(file.id(), "Parameters")) {
+        auto pg = h5::open_group(file.id(), "Parameters", path);
+        for (const auto& k : h5::attribute_names(pg.id()))
+            ck.parameters[k] = h5::read_string_attribute(pg.id(), k, where + " /Parameters");
+    }
     return ck;
 }
 
