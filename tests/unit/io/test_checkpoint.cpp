@@ -170,9 +170,19 @@ TEST_CASE("checkpoint: counters, refusals of other runs, snapshots and truncated
     auto st = state_of(sys);
     st.counters["stepper:force_evaluations"] = double(lf.force_evaluations());
     const std::string path = scratch("counters.h5");
-    spmhd::io::write_checkpoint(path, sys, st);
+    spmhd::io::RunInfo info;
+    info.parameters = {{"nx", "32"}, {"gamma", "1.4"}, {"Run:driver", "sod_test"}};
+    spmhd::io::write_checkpoint(path, sys, st, info);
     const auto ck = spmhd::io::read_checkpoint<1, 1>(path);
     CHECK(ck.state.counters.at("stepper:force_evaluations") == 3.0);
+    // the run configuration (/Parameters) comes back: the caller's entries as written, and the physics' own
+    for (const auto& [name, value] : info.parameters) {
+        INFO("/Parameters " << name);
+        REQUIRE(ck.parameters.count(name) == 1);
+        CHECK(ck.parameters.at(name) == value);
+    }
+    REQUIRE(ck.parameters.count("Physics:hfact") == 1);
+    CHECK(std::stod(ck.parameters.at("Physics:hfact")) == phys.hfact);
     CHECK(ck.state.steps == 3);
     CHECK(ck.physics == spmhd::io::type_name<Sod>());
     CHECK(spmhd::io::read_snapshot(path).n == std::uint64_t(sys.particles().size()));  // a checkpoint is a snapshot
