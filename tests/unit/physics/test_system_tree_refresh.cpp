@@ -50,7 +50,10 @@ TEST_CASE("System: a tree refreshed between builds finds the same neighbours as 
     CHECK(mismatch(a.x, b.x) < 1e-11);
     CHECK(mismatch(a.v, b.v) < 1e-9);
     CHECK(mismatch(a.B, b.B) < 1e-9);
-    CHECK(refreshed.time() == built.time());
+    // the time steps come from the same fields to round-off: equal to round-off, not bit for bit (with -O2
+    // -march=native the two times differed in the last bits, as the sums' order allows)
+    CHECK(std::abs(refreshed.time() - built.time()) <= 1e-12 * built.time());
+    CHECK(built.time() > 0);
 }
 
 TEST_CASE("System: the tree's rebuild interval and skin are checked", "[physics][system][tree]") {
