@@ -91,20 +91,22 @@ struct Candidates {
 
     std::size_t size() const noexcept { return count; }
 
-    /// Make room for n candidates and the compaction's slack (sizes grow by doubling: a steady state allocates
-    /// nothing).
+    /// Make room for n candidates and the compaction's slack (a size grows to 1.25 times what it must hold: a
+    /// steady state allocates nothing, and the room beyond the largest need stays a quarter of it).
     void reserve(std::size_t n) {
         n += simd::compress_slack;
         most = std::max(most, n);
         if (n <= index.size()) return;
-        resize_columns(std::max(n, 2 * index.size()));
+        resize_columns(n + n / 4);
     }
-    /// Give back the room beyond twice the most candidates reserved since the last call, e.g. what an h iteration
-    /// from a poor first guess needed at set-up (at 1000:1 clustering, 10^5 candidates for a particle beside the
-    /// dense region), so that the steps keep only what they use (and at least 4096, some 400 KB in 3D).
+    /// Give back the room beyond 1.25^2 times the most candidates reserved since the last call (down to 1.25
+    /// times), e.g. what an h iteration from a poor first guess needed at set-up (at 1000:1 clustering, 10^5
+    /// candidates for a particle beside the dense region), so that the steps keep only what they use (and at least
+    /// 1024, some 100 KB in 3D).  These buffers are per thread: growth by doubling, with room kept for twice the
+    /// most and at least 4096, took 37 bytes per particle more at 1000:1, 32^3, 2 threads (peak 1176 -> 1139).
     void release_excess() {
-        const std::size_t keep = std::max<std::size_t>(most, 4096);
-        if (index.size() > 2 * keep) {
+        const std::size_t keep = std::max<std::size_t>(most + most / 4, 1024);
+        if (index.size() > keep + keep / 4) {
             resize_columns(keep);
             auto shrink = [](auto& col) { col.shrink_to_fit(); };
             shrink(index); shrink(m); shrink(r2); shrink(w); shrink(r2_kept); shrink(mask);
@@ -253,22 +255,26 @@ std::size_t leaf_runs(const neighbours::Tree<Dim, Real>& tree, const Vec<Dim, Re
 }
 
 /// Fill c with the particles of `runs` (slot ranges holding `total` particles) within `radius` of the box [lo, hi]:
-/// append_within for each range.  Returns false, with c empty and nothing copied, when total exceeds `limit`.
+/// append_within for each range.  Returns false, with c empty, when total exceeds `limit` (nothing copied) or the
+/// candidates found exceed `most` (the copying stops there, so that c's room stays within most and a range).
 template <int Dim, class Real, class Slot>
 bool candidates_from_runs(const neighbours::Tree<Dim, Real>& tree, const Box<Dim, Real>& box,
                           const SlotFields<Dim, Real>& slots, const Vec<Dim, Real>& lo, const Vec<Dim, Real>& hi,
                           Real radius, const std::vector<std::pair<Slot, Slot>>& runs, std::size_t total,
-                          Candidates<Dim, Real>& c, std::size_t limit) {
+                          Candidates<Dim, Real>& c, std::size_t limit,
+                          std::size_t most = std::numeric_limits<std::size_t>::max()) {
     begin_candidates(lo, hi, radius, c);
     c.equal_masses = slots.m == nullptr, c.mass = slots.mass;
     if (total > limit) return false;
     std::array<bool, Dim> periodic{};  // (the tree's walks report every periodic direction: minimum image per pair)
     for (int k = 0; k < Dim; ++k) periodic[static_cast<std::size_t>(k)] = box.periodic[k];
     c.image = images_reached(box, lo, hi, radius, periodic);
-    c.reserve(total);
+    const bool bounded = most < total;  // (then room is made range by range)
+    c.reserve(bounded ? most : total);
     const Vec<Dim, Real> centre = Real(0.5) * (lo + hi), half = Real(0.5) * (hi - lo);
     for (const auto& [run_first, run_last] : runs) {
         const auto first = std::size_t(run_first), last = std::size_t(run_last);
+        if (bounded) c.reserve(c.count + (last - first));
         std::array<const Real*, Dim> xs, vs;
         for (int k = 0; k < Dim; ++k) {
             xs[static_cast<std::size_t>(k)] = tree.sorted_x(k) + first;
@@ -276,19 +282,24 @@ bool candidates_from_runs(const neighbours::Tree<Dim, Real>& tree, const Box<Dim
         }
         append_within(box, centre, half, radius * radius, last - first, xs, tree.order() + first,
                       slots.m ? slots.m + first : nullptr, vs, c);
+        if (c.count > most) {
+            c.count = 0;
+            return false;
+        }
     }
     return true;
 }
 
 /// Fill c with every particle within `radius` of the box [lo, hi]: the tree's leaves near the box (leaf_runs), then
-/// append_within for each range.  Returns false, with c empty and nothing copied, when those leaves hold more than
-/// `limit` particles.
+/// append_within for each range.  Returns false, with c empty, when those leaves hold more than `limit` particles
+/// (nothing copied) or more than `most` are within reach (candidates_from_runs).
 template <int Dim, class Real>
 bool collect_candidates(const neighbours::Tree<Dim, Real>& tree, const Box<Dim, Real>& box, const SlotFields<Dim, Real>& slots,
                         const Vec<Dim, Real>& lo, const Vec<Dim, Real>& hi, Real radius, Candidates<Dim, Real>& c,
-                        std::size_t limit = std::numeric_limits<std::size_t>::max()) {
+                        std::size_t limit = std::numeric_limits<std::size_t>::max(),
+                        std::size_t most = std::numeric_limits<std::size_t>::max()) {
     const std::size_t total = leaf_runs(tree, lo, hi, radius, c.runs);
-    return candidates_from_runs(tree, box, slots, lo, hi, radius, c.runs, total, c, limit);
+    return candidates_from_runs(tree, box, slots, lo, hi, radius, c.runs, total, c, limit, most);
 }
 
 /// One cluster's leaves as last walked (KeptClusterRuns): the slot ranges within `radius` of its box, walked when the
@@ -333,14 +344,15 @@ namespace detail {
 template <int Dim, class Real>
 bool collect_kept_candidates(const neighbours::Tree<Dim, Real>& tree, const Box<Dim, Real>& box,
                              const SlotFields<Dim, Real>& slots, const Vec<Dim, Real>& lo, const Vec<Dim, Real>& hi,
-                             Real radius, Candidates<Dim, Real>& c, std::size_t limit, KeptRuns<Real>& kept, Real skin) {
+                             Real radius, Candidates<Dim, Real>& c, std::size_t limit, std::size_t most,
+                             KeptRuns<Real>& kept, Real skin) {
     const Real D = tree.displacement();
     if (!(kept.radius >= 0 && radius + 2 * (D - kept.displacement) <= kept.radius)) {
         kept.radius = radius * (1 + skin);
         kept.displacement = D;
         kept.total = leaf_runs(tree, lo, hi, kept.radius, kept.runs);
     }
-    return candidates_from_runs(tree, box, slots, lo, hi, radius, kept.runs, kept.total, c, limit);
+    return candidates_from_runs(tree, box, slots, lo, hi, radius, kept.runs, kept.total, c, limit, most);
 }
 
 /// Fill c with the candidates of `from` within `radius` of the box [lo, hi], which lies inside from's box with
@@ -518,14 +530,18 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
         auto process_group = [&](index_t g, const Bounds* cluster) {  // cluster: its candidates are in `shared`
             const std::size_t first = grid.group_begin(g), last = grid.group_end(g);
             if (first == last) return;
-            const bool share = cluster != nullptr;
-            const Bounds b = bounds(first, last, cluster);
+            const std::size_t limit = most_candidates_per_member * (last - first);
             // Beside a much denser region the group's box, widened by margin R h_max, takes in a large part of that
             // region (tens of thousands of candidates at 1000:1): where its leaves hold more than
-            // most_candidates_per_member, each member collects its own (ensure below, within 1.25 R h_a).
+            // most_candidates_per_member, each member collects its own (ensure below, within 1.25 R h_a).  A group
+            // takes its candidates from its cluster's only where those are within that limit too (otherwise it
+            // queries the tree itself), so that no group's candidates exceed it: a few groups beside the dense
+            // region of the 1000:1 set-up took 9000 of a cluster's 12000, and the room that left in each thread's
+            // buffers 38 bytes per particle at 32^3 (56 with 2 threads).
+            const bool share = cluster != nullptr && shared.size() <= limit;
+            const Bounds b = bounds(first, last, cluster);
             if (share) detail::filter_candidates(shared, box, b.lo, b.hi, b.radius, group);
-            else if (!detail::collect_candidates(grid, box, slots, b.lo, b.hi, b.radius, group,
-                                                   most_candidates_per_member * (last - first)))
+            else if (!detail::collect_candidates(grid, box, slots, b.lo, b.hi, b.radius, group, limit))
                 group.radius = Real(-1), ++split;  // covers no member
 
             for (std::size_t slot = first; slot < last; ++slot) {
@@ -725,12 +741,22 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
                 const std::size_t first = grid.group_begin(g_first), last = grid.group_end(g_last - 1);
                 b = bounds(first, last, nullptr);
                 // a margin of round-off, so that each group's filter sees every particle its own query would find.
-                // Not shared where the cluster's leaves hold more than most_candidates_per_member.
+                // Not shared where the cluster's leaves hold more than most_candidates_per_member for each member,
+                // or more than that for each member of its largest group are within reach: no group would then take
+                // its candidates from the cluster's (process_group), and the copying stops there (32^3, 2 threads:
+                // 59 bytes per particle less at 1000:1).  (A limit of the
+                // leaves' particles for the largest group instead, which with the kept walks' skin hold some twice
+                // those within reach, left more clusters unshared: the density phase 1.03 at 1000:1, 64^3.)
                 const Real radius = b.radius * (Real(1) + Real(1e-10));
+                std::size_t largest = 0;
+                for (index_t g = g_first; g < g_last; ++g)
+                    largest = std::max(largest, grid.group_end(g) - grid.group_begin(g));
                 const std::size_t limit = most_candidates_per_member * (last - first);
+                const std::size_t most = most_candidates_per_member * largest;
                 share = kept ? detail::collect_kept_candidates(grid, box, slots, b.lo, b.hi, radius, shared, limit,
-                                                               kept->clusters[static_cast<std::size_t>(k)], kept->skin)
-                             : detail::collect_candidates(grid, box, slots, b.lo, b.hi, radius, shared, limit);
+                                                               most, kept->clusters[static_cast<std::size_t>(k)],
+                                                               kept->skin)
+                             : detail::collect_candidates(grid, box, slots, b.lo, b.hi, radius, shared, limit, most);
             }
             for (index_t g = g_first; g < g_last; ++g) process_group(g, share ? &b : nullptr);
         }
