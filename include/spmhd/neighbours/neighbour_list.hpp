@@ -119,9 +119,10 @@ public:
     }
 
     /// Prepare for n particles and up to omp_get_max_threads() threads (call outside the parallel region), every
-    /// block free again (the last list is then invalid); the blocks beyond twice what the last call used, plus one per
-    /// thread, are given back (e.g. what the set-up's first h iteration from a poor guess took).  `tagged`: the sets
-    /// will be written with their tags (tags()).
+    /// block free again (the last list is then invalid); the blocks beyond 1 + 1/16 times what the last call used,
+    /// plus one per thread, are given back (e.g. what the set-up's first h iteration from a poor guess took: with
+    /// twice kept, 125 blocks stayed where the steps use some 112 at 1000:1, 32^3: peak ~8 bytes per particle
+    /// more).  `tagged`: the sets will be written with their tags (tags()).
     void reset(index_t n, bool tagged = true) {
         detail_check_list_size(n);
         int threads = 1;
@@ -130,7 +131,7 @@ public:
 #endif
         if (cursor_.size() < static_cast<std::size_t>(threads)) cursor_.resize(static_cast<std::size_t>(threads));
         for (auto& c : cursor_) c.value = Cursor{};
-        const std::size_t keep = 2 * next_block_ + static_cast<std::size_t>(threads);
+        const std::size_t keep = next_block_ + next_block_ / 16 + static_cast<std::size_t>(threads);
         if (next_block_ > 0 && blocks_.size() > keep) blocks_.resize(keep);
         next_block_ = 0;
         tagged_ = tagged;
