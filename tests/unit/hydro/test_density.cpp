@@ -265,3 +265,30 @@ TEST_CASE("equal masses take a path that copies no mass column, with the same bi
     CHECK(mismatched == 0);
     CHECK(near_changed_differ > 0);  // the changed mass was seen where it is in reach
 }
+
+TEST_CASE("the density pass's candidate buffers keep room for what a pass needs, not for the most ever held",
+          "[density][memory]") {
+    using Candidates = spmhd::hydro::detail::Candidates<3, double>;
+    constexpr std::size_t slack = spmhd::simd::compress_slack;
+    Candidates near(Candidates::Role::near);
+    near.reserve(100000);  // e.g. the set-up's first h iteration from a poor guess
+    CHECK(near.index.size() == (100000 + slack) * 5 / 4);  // grown to 1.25 times the need
+    CHECK(near.r2.size() == near.index.size());
+    CHECK(near.x[0].empty());  // a near list holds separations, not positions
+    near.release_excess();  // this pass needed all of it: kept
+    CHECK(near.index.size() == (100000 + slack) * 5 / 4);
+    near.reserve(3000);  // the steps need far less
+    near.release_excess();
+    CHECK(near.index.size() == (3000 + slack) * 5 / 4);
+    for (std::size_t k = 0; k < 3; ++k) CHECK(near.d[k].size() == near.index.size());
+    CHECK(near.mask.size() == spmhd::simd::mask_bytes(near.index.size()));
+    near.reserve(3500);  // within the room: nothing reallocated
+    near.release_excess();
+    CHECK(near.index.size() == (3000 + slack) * 5 / 4);
+    near.release_excess();  // a pass that reserved nothing: down to the floor of 1024 entries
+    CHECK(near.index.size() == 1024);
+    Candidates source;  // a source holds positions, not separations
+    source.reserve(10);
+    CHECK(source.x[2].size() == source.index.size());
+    CHECK(source.r2.empty());
+}
