@@ -744,9 +744,9 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
                 // Not shared where the cluster's leaves hold more than most_candidates_per_member for each member,
                 // or more than that for each member of its largest group are within reach: no group would then take
                 // its candidates from the cluster's (process_group), and the copying stops there (32^3, 2 threads:
-                // 59 bytes per particle less at 1000:1).  (A limit of the
-                // leaves' particles for the largest group instead, which with the kept walks' skin hold some twice
-                // those within reach, left more clusters unshared: the density phase 1.03 at 1000:1, 64^3.)
+                // 59 bytes per particle less at 1000:1).  (A limit of the leaves' particles for the largest group
+                // instead, which with the kept walks' skin hold some twice those within reach, left more clusters
+                // unshared: the density phase 1.03 at 1000:1, 64^3.)
                 const Real radius = b.radius * (Real(1) + Real(1e-10));
                 std::size_t largest = 0;
                 for (index_t g = g_first; g < g_last; ++g)
