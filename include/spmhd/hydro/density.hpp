@@ -256,21 +256,21 @@ std::size_t leaf_runs(const neighbours::Tree<Dim, Real>& tree, const Vec<Dim, Re
 
 /// Fill c with the particles of `runs` (slot ranges holding `total` particles) within `radius` of the box [lo, hi]:
 /// append_within for each range.  Returns false, with c empty, when total exceeds `limit` (nothing copied) or the
-/// candidates found exceed `most` (the copying stops there, so that c's room stays within most and a range).
+/// candidates found exceed `most_within` (the copying stops there: c's room stays within that and a range).
 template <int Dim, class Real, class Slot>
 bool candidates_from_runs(const neighbours::Tree<Dim, Real>& tree, const Box<Dim, Real>& box,
                           const SlotFields<Dim, Real>& slots, const Vec<Dim, Real>& lo, const Vec<Dim, Real>& hi,
                           Real radius, const std::vector<std::pair<Slot, Slot>>& runs, std::size_t total,
                           Candidates<Dim, Real>& c, std::size_t limit,
-                          std::size_t most = std::numeric_limits<std::size_t>::max()) {
+                          std::size_t most_within = std::numeric_limits<std::size_t>::max()) {
     begin_candidates(lo, hi, radius, c);
     c.equal_masses = slots.m == nullptr, c.mass = slots.mass;
     if (total > limit) return false;
     std::array<bool, Dim> periodic{};  // (the tree's walks report every periodic direction: minimum image per pair)
     for (int k = 0; k < Dim; ++k) periodic[static_cast<std::size_t>(k)] = box.periodic[k];
     c.image = images_reached(box, lo, hi, radius, periodic);
-    const bool bounded = most < total;  // (then room is made range by range)
-    c.reserve(bounded ? most : total);
+    const bool bounded = most_within < total;  // (then room is made range by range)
+    c.reserve(bounded ? most_within : total);
     const Vec<Dim, Real> centre = Real(0.5) * (lo + hi), half = Real(0.5) * (hi - lo);
     for (const auto& [run_first, run_last] : runs) {
         const auto first = std::size_t(run_first), last = std::size_t(run_last);
@@ -282,7 +282,7 @@ bool candidates_from_runs(const neighbours::Tree<Dim, Real>& tree, const Box<Dim
         }
         append_within(box, centre, half, radius * radius, last - first, xs, tree.order() + first,
                       slots.m ? slots.m + first : nullptr, vs, c);
-        if (c.count > most) {
+        if (c.count > most_within) {
             c.count = 0;
             return false;
         }
@@ -292,14 +292,14 @@ bool candidates_from_runs(const neighbours::Tree<Dim, Real>& tree, const Box<Dim
 
 /// Fill c with every particle within `radius` of the box [lo, hi]: the tree's leaves near the box (leaf_runs), then
 /// append_within for each range.  Returns false, with c empty, when those leaves hold more than `limit` particles
-/// (nothing copied) or more than `most` are within reach (candidates_from_runs).
+/// (nothing copied) or more than `most_within` are within reach (candidates_from_runs).
 template <int Dim, class Real>
 bool collect_candidates(const neighbours::Tree<Dim, Real>& tree, const Box<Dim, Real>& box, const SlotFields<Dim, Real>& slots,
                         const Vec<Dim, Real>& lo, const Vec<Dim, Real>& hi, Real radius, Candidates<Dim, Real>& c,
                         std::size_t limit = std::numeric_limits<std::size_t>::max(),
-                        std::size_t most = std::numeric_limits<std::size_t>::max()) {
+                        std::size_t most_within = std::numeric_limits<std::size_t>::max()) {
     const std::size_t total = leaf_runs(tree, lo, hi, radius, c.runs);
-    return candidates_from_runs(tree, box, slots, lo, hi, radius, c.runs, total, c, limit, most);
+    return candidates_from_runs(tree, box, slots, lo, hi, radius, c.runs, total, c, limit, most_within);
 }
 
 /// One cluster's leaves as last walked (KeptClusterRuns): the slot ranges within `radius` of its box, walked when the
@@ -344,7 +344,7 @@ namespace detail {
 template <int Dim, class Real>
 bool collect_kept_candidates(const neighbours::Tree<Dim, Real>& tree, const Box<Dim, Real>& box,
                              const SlotFields<Dim, Real>& slots, const Vec<Dim, Real>& lo, const Vec<Dim, Real>& hi,
-                             Real radius, Candidates<Dim, Real>& c, std::size_t limit, std::size_t most,
+                             Real radius, Candidates<Dim, Real>& c, std::size_t limit, std::size_t most_within,
                              KeptRuns<Real>& kept, Real skin) {
     const Real D = tree.displacement();
     if (!(kept.radius >= 0 && radius + 2 * (D - kept.displacement) <= kept.radius)) {
@@ -352,7 +352,7 @@ bool collect_kept_candidates(const neighbours::Tree<Dim, Real>& tree, const Box<
         kept.displacement = D;
         kept.total = leaf_runs(tree, lo, hi, kept.radius, kept.runs);
     }
-    return candidates_from_runs(tree, box, slots, lo, hi, radius, kept.runs, kept.total, c, limit, most);
+    return candidates_from_runs(tree, box, slots, lo, hi, radius, kept.runs, kept.total, c, limit, most_within);
 }
 
 /// Fill c with the candidates of `from` within `radius` of the box [lo, hi], which lies inside from's box with
@@ -752,11 +752,13 @@ DensityStats compute_density(const Box<Dim, Real>& box, ParticleData<Dim, VDim, 
                 for (index_t g = g_first; g < g_last; ++g)
                     largest = std::max(largest, grid.group_end(g) - grid.group_begin(g));
                 const std::size_t limit = most_candidates_per_member * (last - first);
-                const std::size_t most = most_candidates_per_member * largest;
+                const std::size_t most_within = most_candidates_per_member * largest;
                 share = kept ? detail::collect_kept_candidates(grid, box, slots, b.lo, b.hi, radius, shared, limit,
-                                                               most, kept->clusters[static_cast<std::size_t>(k)],
+                                                               most_within,
+                                                               kept->clusters[static_cast<std::size_t>(k)],
                                                                kept->skin)
-                             : detail::collect_candidates(grid, box, slots, b.lo, b.hi, radius, shared, limit, most);
+                             : detail::collect_candidates(grid, box, slots, b.lo, b.hi, radius, shared, limit,
+                                                          most_within);
             }
             for (index_t g = g_first; g < g_last; ++g) process_group(g, share ? &b : nullptr);
         }
